@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.21)
+project(demcal VERSION 0.1.0 LANGUAGES CXX)
+
+# Layers, bottom to top (each depends only on the ones before it):
+#   demcal_core        the DEM engine and scenes: standard library, Eigen, OpenMP; no JSON, HTTP, SQL
+#   demcal_io          JSON <-> the core's Def/Result structs, the scene registry (nlohmann-json)
+#   demcal-run         runner executable: one job's JSON in, its result JSON out
+#   demcal_server_lib  HTTP/JSON job server (Boost.Beast, SQLite, spdlog) -> demcal-server
+#   demcal             thin HTTP client (CLI11, Boost.Beast)
+
+option(DEMCAL_WERROR "Treat compiler warnings as errors" ON)
+option(DEMCAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DEMCAL_OPENMP "Parallel force computation with OpenMP" ON)
+option(DEMCAL_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(DEMCAL_BUILD_BENCH "Build the benchmark executables" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Every target gets the same warning set through this interface library.
+add_library(demcal_warnings INTERFACE)
+target_compile_options(demcal_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${DEMCAL_WERROR}>:-Werror>)
+
+if(DEMCAL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# The git revision goes into every result's provenance.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE DEMCAL_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT DEMCAL_GIT_REVISION)
+  set(DEMCAL_GIT_REVISION "unknown")
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+if(DEMCAL_OPENMP)
+  find_package(OpenMP REQUIRED)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(runner)
+foreach(layer server client)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    add_subdirectory(${layer})
+  endif()
+endforeach()
+
+if(DEMCAL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DEMCAL_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

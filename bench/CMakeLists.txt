@@ -1,0 +1,5 @@
+# Benchmarks: their own executables that print figures (text, then one JSON line). Never part of
+# `make test`; run them with `make bench`.
+add_executable(bench_engine bench_engine.cpp)
+target_include_directories(bench_engine PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bench_engine PRIVATE demcal_core demcal_warnings)

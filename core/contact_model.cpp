@@ -1,0 +1,175 @@
+#include "core/contact_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace demcal {
+
+double dashpot_timestep_factor(double beta) {
+    // Written as 1/(sqrt(1+b^2)+b) to stay accurate for large beta (no cancellation).
+    return 1.0 / (std::sqrt(1.0 + beta * beta) + beta);
+}
+
+namespace {
+
+// Timestep stiffness of a spring with a lagged dashpot: k / (sqrt(1+b^2) - b)^2 (physics.md §7).
+double inflated(double k, double beta) {
+    const double f = dashpot_timestep_factor(beta);
+    return k / (f * f);
+}
+
+}  // namespace
+
+ContactConfig mix_ball_ball(const ContactModelDef& def, double r1, double r2, double m1, double m2) {
+    const LinearDef& lin = def.linear;
+    ContactConfig c;
+    // Deformability method in 2D with t = 1: A = 2 min(R1,R2) t, L = R1 + R2.
+    const double area = 2.0 * std::min(r1, r2);
+    const double length = r1 + r2;
+    c.kn = area * lin.emod / length;
+    c.ks = c.kn / lin.kratio;
+    const double mc = m1 * m2 / (m1 + m2);
+    c.cn = 2.0 * lin.dp_nratio * std::sqrt(mc * c.kn);
+    c.cs = 2.0 * lin.dp_sratio * std::sqrt(mc * c.ks);
+    c.fric = lin.fric;
+    c.dt_kn = inflated(c.kn, lin.dp_nratio);
+    c.dt_ks = inflated(c.ks, lin.dp_sratio);
+    c.dp_mode = static_cast<std::uint8_t>(lin.dp_mode);
+    c.lin_mode = static_cast<std::uint8_t>(lin.lin_mode);
+    return c;
+}
+
+ContactConfig mix_ball_wall(const WallMaterial& wall, double r, double m) {
+    ContactConfig c;
+    // Ball-wall: A = 2 R t, L = R, so k_n = 2 E_w t; m_c = m_ball.
+    c.kn = 2.0 * wall.emod;
+    c.ks = c.kn / wall.kratio;
+    (void)r;
+    c.cn = 2.0 * wall.dp_nratio * std::sqrt(m * c.kn);
+    c.cs = 2.0 * wall.dp_sratio * std::sqrt(m * c.ks);
+    c.fric = wall.fric;
+    c.dt_kn = inflated(c.kn, wall.dp_nratio);
+    c.dt_ks = inflated(c.ks, wall.dp_sratio);
+    return c;
+}
+
+void install_bond(const BondDef& def, double r1, double r2, double ten, double coh,
+                  ContactConfig& cfg, ContactState& st) {
+    const double rbar = def.pb_rmul * std::min(r1, r2);
+    const double kbar_n = def.pb_emod / (r1 + r2);  // [Pa/m]
+    const double kbar_s = kbar_n / def.pb_kratio;
+    cfg.pb_radius = rbar;
+    cfg.pb_area = 2.0 * rbar;
+    cfg.pb_inertia = 2.0 / 3.0 * rbar * rbar * rbar;
+    cfg.pb_kn_area = kbar_n * cfg.pb_area;
+    cfg.pb_ks_area = kbar_s * cfg.pb_area;
+    cfg.pb_kn_inertia = kbar_n * cfg.pb_inertia;
+    cfg.pb_ten = ten;
+    cfg.pb_coh = coh;
+    cfg.pb_tan_fa = std::tan(def.pb_fa * std::numbers::pi / 180.0);
+    cfg.pb_mcf = def.pb_mcf;
+    // The bond springs add to the timestep stiffness (they are not dashpot-inflated: the
+    // dashpot coefficient is set by the linear stiffness only, physics.md §1.2).
+    cfg.dt_kn += cfg.pb_kn_area;
+    cfg.dt_ks += cfg.pb_ks_area;
+    st.pb_fn = st.pb_fs = st.pb_m = 0.0;  // a new bond is stress-free
+    st.bond = BondState::bonded;
+}
+
+double bond_tensile_stress(const ContactConfig& cfg, const ContactState& st) {
+    return -st.pb_fn / cfg.pb_area + cfg.pb_mcf * std::abs(st.pb_m) * cfg.pb_radius / cfg.pb_inertia;
+}
+
+double bond_shear_stress(const ContactConfig& cfg, const ContactState& st) {
+    return std::abs(st.pb_fs) / cfg.pb_area;
+}
+
+double linear_strain_energy(const ContactConfig& cfg, const ContactState& st) {
+    double e = 0.0;
+    if (cfg.kn > 0.0) e += 0.5 * st.fn * st.fn / cfg.kn;
+    if (cfg.ks > 0.0) e += 0.5 * st.fs * st.fs / cfg.ks;
+    return e;
+}
+
+double bond_strain_energy(const ContactConfig& cfg, const ContactState& st) {
+    if (st.bond != BondState::bonded) return 0.0;
+    return 0.5 * st.pb_fn * st.pb_fn / cfg.pb_kn_area + 0.5 * st.pb_fs * st.pb_fs / cfg.pb_ks_area +
+           0.5 * st.pb_m * st.pb_m / cfg.pb_kn_inertia;
+}
+
+ContactResultant update_contact(const ContactConfig& cfg, ContactState& st,
+                                const ContactKinematics& kin) {
+    const bool bonded = st.bond == BondState::bonded;
+    const bool touching = kin.gap <= 0.0;
+    ContactResultant out;
+    if (!touching && !bonded) {
+        st.fn = st.fs = st.fdn = st.fds = 0.0;
+        st.slipping = false;
+        return out;
+    }
+
+    // Linear component: no tension, Coulomb friction (physics.md §1.1).
+    if (touching) {
+        if (cfg.lin_mode == 0) {
+            st.fn = cfg.kn * (-kin.gap);
+        } else {
+            st.fn = std::max(0.0, st.fn + cfg.kn * kin.d_dn);
+        }
+        const double fs_old = st.fs;
+        const double trial = fs_old - cfg.ks * kin.d_ds;
+        const double limit = cfg.fric * st.fn;
+        if (std::abs(trial) > limit) {
+            st.fs = std::copysign(limit, trial);
+            st.slipping = true;
+            // Work done on the shear spring minus the change of its stored energy.
+            if (cfg.ks > 0.0) {
+                st.e_slip += -0.5 * (fs_old + st.fs) * kin.d_ds -
+                             (st.fs * st.fs - fs_old * fs_old) / (2.0 * cfg.ks);
+            }
+        } else {
+            st.fs = trial;
+            st.slipping = false;
+        }
+    } else {
+        st.fn = st.fs = 0.0;
+        st.slipping = false;
+    }
+
+    // Dashpots act while the contact is active (touching or bonded), on the step's mean
+    // relative velocity delta/dt (physics.md §1.2).
+    st.fdn = cfg.cn * kin.d_dn / kin.dt;
+    st.fds = -cfg.cs * kin.d_ds / kin.dt;
+    if ((cfg.dp_mode & 1) && !bonded && st.fn + st.fdn < 0.0) st.fdn = -st.fn;
+    if ((cfg.dp_mode & 2) && st.slipping) st.fds = 0.0;
+    st.e_dashpot += st.fdn * kin.d_dn - st.fds * kin.d_ds;
+
+    // Parallel bond: incremental update, then strength checks (physics.md §1.3).
+    if (bonded) {
+        st.pb_fn += cfg.pb_kn_area * kin.d_dn;
+        st.pb_fs -= cfg.pb_ks_area * kin.d_ds;
+        st.pb_m -= cfg.pb_kn_inertia * kin.d_theta;
+        const double sigma = bond_tensile_stress(cfg, st);
+        BondState broken = BondState::bonded;
+        if (sigma >= cfg.pb_ten) {
+            broken = BondState::broken_tension;
+        } else {
+            const double sigma_axial = -st.pb_fn / cfg.pb_area;  // tension-positive, no moment
+            const double tau_c = cfg.pb_coh - sigma_axial * cfg.pb_tan_fa;
+            if (bond_shear_stress(cfg, st) >= tau_c) broken = BondState::broken_shear;
+        }
+        if (broken != BondState::bonded) {
+            st.e_break += bond_strain_energy(cfg, st);
+            st.pb_fn = st.pb_fs = st.pb_m = 0.0;
+            st.bond = broken;
+            out.broke = true;
+        }
+    }
+
+    out.fn = st.fn + st.fdn + st.pb_fn;
+    out.fs = st.fs + st.fds + st.pb_fs;
+    out.moment = st.pb_m;
+    return out;
+}
+
+}  // namespace demcal

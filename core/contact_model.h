@@ -1,0 +1,143 @@
+#pragma once
+// Contact models: `linear` and `linearpbond` with PFC semantics (physics.md §1).
+//
+// Design: a contact is two small value types kept in parallel arrays by World —
+//   ContactConfig: what was mixed once, at creation (stiffnesses, dashpot coefficients, bond
+//                  geometry and strengths); read-only in the step loop;
+//   ContactState:  what changes every step (forces, moment, bond state, dissipated energy).
+// The force law is one pure function, update_contact(), over (config, state, kinematics): no
+// members, no globals, no I/O, so it is tested alone against closed forms (tests/core).
+//
+// Sign conventions (physics.md §0): the normal n runs from piece 1 to piece 2, t = n turned +90°.
+// Normal forces are compression-positive. The force on piece 2 is (Fn_total) n + (Fs_total) t and
+// piece 1 gets the opposite; the bond moment acts +M on piece 2 and -M on piece 1.
+// (physics.md §1.4 writes the normal part on piece 2 as -(Fn) n; with n from 1 to 2 and Fn
+// compression-positive a compressive force must push piece 2 along +n, so we use +Fn n here.)
+
+#include <cstdint>
+
+namespace demcal {
+
+enum class ContactModelKind : std::uint8_t { linear, linearpbond };
+
+// The linear component (deformability method). Defaults: the paper's Table 3.1.
+struct LinearDef {
+    double emod = 55e9;      // [Pa] effective modulus E*; k_n = A E*/L (physics.md §1.1)
+    double kratio = 1.0;     // [-] k_n / k_s
+    double fric = 0.4;       // [-] Coulomb friction coefficient
+    double dp_nratio = 0.0;  // [-] normal critical damping ratio beta_n
+    double dp_sratio = 0.0;  // [-] shear critical damping ratio beta_s
+    int dp_mode = 0;         // 0 full; 1 no-tension normal dashpot (unbonded); 2 no shear dashpot
+                             // while slipping; 3 = 1 and 2
+    int lin_mode = 0;        // 0 absolute normal force k_n*overlap; 1 incremental
+};
+
+// The parallel bond. Defaults: the paper's Table 3.1 (pb_mcf, pb_rmul not given: 1).
+struct BondDef {
+    double pb_emod = 55e9;     // [Pa] bond effective modulus; kbar_n = pb_emod / L  [Pa/m]
+    double pb_kratio = 1.0;    // [-] kbar_n / kbar_s
+    double pb_rmul = 1.0;      // [-] bond radius multiplier lambda
+    double pb_mcf = 1.0;       // [-] moment-contribution factor
+    double pb_ten = 70e6;      // [Pa] tensile strength (mean)
+    double pb_ten_sd = 0.0;    // [Pa] standard deviation of the tensile strength
+    double pb_coh = 150e6;     // [Pa] cohesion (mean)
+    double pb_coh_sd = 0.0;    // [Pa] standard deviation of the cohesion
+    double pb_fa = 30.0;       // [deg] friction angle of the bond shear strength
+};
+
+struct ContactModelDef {
+    ContactModelKind kind = ContactModelKind::linearpbond;
+    LinearDef linear;
+    BondDef bond;
+};
+
+// Material of a wall's contacts with balls (walls carry no bonds).
+struct WallMaterial {
+    double emod = 100e9;     // [Pa] wall effective modulus; ball-wall k_n = 2 R E_w / R = 2 E_w t
+    double kratio = 1.0;     // [-]
+    double fric = 0.0;       // [-]
+    double dp_nratio = 0.0;  // [-]
+    double dp_sratio = 0.0;  // [-]
+};
+
+enum class BondState : std::uint8_t { none = 0, broken_tension = 1, broken_shear = 2, bonded = 3 };
+
+struct ContactConfig {
+    double kn = 0.0;        // [N/m] linear normal stiffness
+    double ks = 0.0;        // [N/m] linear shear stiffness
+    double cn = 0.0;        // [N s/m] normal dashpot coefficient 2 beta_n sqrt(m_c k_n)
+    double cs = 0.0;        // [N s/m] shear dashpot coefficient
+    double fric = 0.0;      // [-]
+    double dt_kn = 0.0;     // [N/m] normal stiffness for the timestep, incl. dashpot inflation
+    double dt_ks = 0.0;     // [N/m] shear stiffness for the timestep, incl. dashpot inflation
+    // parallel bond (all zero while never bonded)
+    double pb_kn_area = 0.0;     // [N/m] kbar_n * Abar
+    double pb_ks_area = 0.0;     // [N/m] kbar_s * Abar
+    double pb_kn_inertia = 0.0;  // [N m/rad] kbar_n * Ibar
+    double pb_radius = 0.0;      // [m] Rbar
+    double pb_area = 0.0;        // [m^2] Abar = 2 Rbar t
+    double pb_inertia = 0.0;     // [m^4] Ibar = 2/3 Rbar^3 t
+    double pb_ten = 0.0;         // [Pa] this contact's tensile strength
+    double pb_coh = 0.0;         // [Pa] this contact's cohesion
+    double pb_tan_fa = 0.0;      // [-] tan(friction angle)
+    double pb_mcf = 1.0;         // [-]
+    std::uint8_t dp_mode = 0;
+    std::uint8_t lin_mode = 0;
+};
+
+struct ContactState {
+    double fn = 0.0;      // [N] linear normal force (>= 0, compression)
+    double fs = 0.0;      // [N] linear shear force
+    double fdn = 0.0;     // [N] normal dashpot force
+    double fds = 0.0;     // [N] shear dashpot force
+    double pb_fn = 0.0;   // [N] bond normal force (compression-positive)
+    double pb_fs = 0.0;   // [N] bond shear force
+    double pb_m = 0.0;    // [N m] bond moment
+    double e_dashpot = 0.0;  // [J] energy dissipated by the dashpots (cumulative)
+    double e_slip = 0.0;     // [J] energy dissipated by frictional slip (cumulative)
+    double e_break = 0.0;    // [J] bond strain energy released when the bond broke
+    BondState bond = BondState::none;
+    bool slipping = false;
+};
+
+// Relative motion of piece 2 with respect to piece 1 over one step (physics.md §0).
+struct ContactKinematics {
+    double gap = 0.0;      // [m] surface gap (negative = overlap)
+    double d_dn = 0.0;     // [m] normal displacement increment, positive when closing
+    double d_ds = 0.0;     // [m] shear displacement increment along t
+    double d_theta = 0.0;  // [rad] relative rotation increment (omega_2 - omega_1) dt
+    double dt = 0.0;       // [s]
+};
+
+// The resultant on piece 2, in the contact frame.
+struct ContactResultant {
+    double fn = 0.0;      // [N] along n (compression pushes piece 2 along +n)
+    double fs = 0.0;      // [N] along t
+    double moment = 0.0;  // [N m] bond moment on piece 2
+    bool broke = false;   // the bond broke in this update
+};
+
+// Advances one contact by one step. Pure: reads config and kinematics, updates state.
+ContactResultant update_contact(const ContactConfig& cfg, ContactState& st,
+                                const ContactKinematics& kin);
+
+// Mixing (once, at creation). m1, m2 in [kg], radii in [m]; thickness t = 1 m.
+ContactConfig mix_ball_ball(const ContactModelDef& def, double r1, double r2, double m1, double m2);
+ContactConfig mix_ball_wall(const WallMaterial& wall, double r, double m);
+
+// Installs a stress-free parallel bond with the given strengths (physics.md §1.3).
+void install_bond(const BondDef& def, double r1, double r2, double ten, double coh,
+                  ContactConfig& cfg, ContactState& st);
+
+// sqrt(1+beta^2) - beta: the damped central-difference stability factor (physics.md §7).
+double dashpot_timestep_factor(double beta);
+
+// Stored elastic energies of one contact [J].
+double linear_strain_energy(const ContactConfig& cfg, const ContactState& st);
+double bond_strain_energy(const ContactConfig& cfg, const ContactState& st);
+
+// Peripheral bond stresses (tension-positive sigma) [Pa].
+double bond_tensile_stress(const ContactConfig& cfg, const ContactState& st);
+double bond_shear_stress(const ContactConfig& cfg, const ContactState& st);
+
+}  // namespace demcal

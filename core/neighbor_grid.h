@@ -1,0 +1,36 @@
+#pragma once
+// Broad phase: a uniform cell grid rebuilt from scratch (counting sort of bodies into cells), O(N).
+// Cells are at least 2 R_max + margin wide, so every candidate pair lies in the same or an
+// adjacent cell. Periodic along x when asked (minimum image). Buffers are kept between calls.
+
+#include <cstdint>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "core/bodies.h"
+
+namespace demcal {
+
+class NeighborGrid {
+public:
+    // Replaces `pairs` by every pair i < j whose surface gap is below `margin` [m], encoded as
+    // (i << 32) | j, sorted ascending and unique.
+    void find_pairs(const Bodies& bodies, double margin,
+                    const std::optional<std::pair<double, double>>& periodic_x,
+                    std::vector<std::uint64_t>& pairs);
+
+private:
+    std::vector<std::uint32_t> cell_of_;     // body -> cell
+    std::vector<std::uint32_t> cell_start_;  // cell -> first index into sorted_ (size cells+1)
+    std::vector<std::uint32_t> sorted_;      // bodies ordered by cell
+    std::vector<std::uint32_t> cursor_;      // counting-sort scratch
+};
+
+inline std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
+    return (static_cast<std::uint64_t>(i) << 32) | j;
+}
+inline std::uint32_t key_first(std::uint64_t k) { return static_cast<std::uint32_t>(k >> 32); }
+inline std::uint32_t key_second(std::uint64_t k) { return static_cast<std::uint32_t>(k & 0xffffffffu); }
+
+}  // namespace demcal

@@ -1,0 +1,764 @@
+#include "core/world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace demcal {
+
+namespace {
+// Below this many items a parallel region costs more than it saves (thread wake-up is a few
+// microseconds); the result is bit-identical either way.
+constexpr std::size_t parallel_min = 4096;
+}  // namespace
+
+double TimeFunction::value(double t) const {
+    switch (kind) {
+        case Kind::constant:
+            return amplitude;
+        case Kind::ramp:
+            return ramp_time > 0.0 ? amplitude * std::min(1.0, std::max(0.0, t) / ramp_time) : amplitude;
+        case Kind::one_minus_cos_pulse:
+            if (t < 0.0 || t > 1.0 / frequency) return 0.0;
+            return amplitude * 0.5 * (1.0 - std::cos(2.0 * std::numbers::pi * frequency * t));
+    }
+    return 0.0;
+}
+
+World::World(WorldSettings settings) : settings_(std::move(settings)) {}
+
+Vec2 World::separation(std::uint32_t i, std::uint32_t j) const {
+    double dx = bodies_.x[j] - bodies_.x[i];
+    if (settings_.periodic_x) {
+        const double period = settings_.periodic_x->second - settings_.periodic_x->first;
+        dx -= period * std::round(dx / period);
+    }
+    return {dx, bodies_.y[j] - bodies_.y[i]};
+}
+
+void World::wrap_periodic(std::uint32_t i) {
+    if (!settings_.periodic_x) return;
+    const auto [lo, hi] = *settings_.periodic_x;
+    const double period = hi - lo;
+    double& x = bodies_.x[i];
+    if (x < lo || x >= hi) x -= period * std::floor((x - lo) / period);
+}
+
+// ---------------------------------------------------------------------------------------------
+// configuration
+
+void World::refresh() {
+    const std::size_t n = bodies_.size();
+    for (const auto& d : velocity_drivers_)
+        for (auto b : d.bodies) bodies_.fixed[b] |= d.dof;
+    double rsum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) rsum += bodies_.radius[i];
+    const double rmean = n ? rsum / static_cast<double>(n) : 1.0;
+    margin_ = settings_.margin_fraction * rmean;
+    for (std::size_t i = 0; i < n; ++i) wrap_periodic(static_cast<std::uint32_t>(i));
+
+    constrained_.clear();
+    for (std::size_t i = 0; i < n; ++i)
+        if (bodies_.fixed[i] != 0) constrained_.push_back(static_cast<std::uint32_t>(i));
+    constrained_fx_prev_.assign(constrained_.size(), 0.0);
+    constrained_fy_prev_.assign(constrained_.size(), 0.0);
+    constrained_t_prev_.assign(constrained_.size(), 0.0);
+    std::size_t driven = 0;
+    for (const auto& d : force_drivers_) driven += d.bodies.size();
+    force_driver_prev_.assign(2 * driven, 0.0);
+    for (auto* v : {&kn_sum_, &ks_sum_, &krot_sum_, &kn_raw_, &ks_raw_, &krot_raw_, &cn_sum_, &cs_sum_, &crot_sum_})
+        v->assign(n, 0.0);
+    rebuild();
+    if (steps_ == 0) {
+        // Forces of the initial configuration (overlaps present at t = 0), so that the first
+        // integration and the initial energy ledger see them.
+        at_rest_ = true;
+        contact_forces(1);
+        boundary_forces();
+        at_rest_ = false;
+        bonds_broke_ = false;
+    }
+}
+
+void World::clear_contacts() {
+    for (const auto& st : contacts_.state) accumulate_retired(st);
+    for (const auto& st : wall_contacts_.state) accumulate_retired(st);
+    contacts_.clear();
+    wall_contacts_.clear();
+    need_rebuild_ = true;
+}
+
+void World::accumulate_retired(const ContactState& st) {
+    e_retired_dashpot_ += st.e_dashpot;
+    e_retired_slip_ += st.e_slip;
+    e_retired_break_ += st.e_break;
+}
+
+namespace {
+
+// Closest point on segment [a, b] to p.
+Vec2 closest_on_segment(Vec2 p, Vec2 a, Vec2 b) {
+    const Vec2 ab = b - a;
+    const double len2 = ab.dot(ab);
+    double s = len2 > 0.0 ? (p - a).dot(ab) / len2 : 0.0;
+    s = std::clamp(s, 0.0, 1.0);
+    return a + ab * s;
+}
+
+// Standard normal deviate (Box-Muller) from a 64-bit engine: portable across standard libraries,
+// unlike std::normal_distribution, so a seed gives the same strengths everywhere.
+double normal_deviate(std::mt19937_64& rng) {
+    const double u1 = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
+    const double u2 = (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53;
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+}  // namespace
+
+void World::rebuild() {
+    const Bodies& b = bodies_;
+    grid_.find_pairs(b, margin_, settings_.periodic_x, candidates_);
+
+    // Merge the sorted old list with the sorted candidates: surviving pairs keep their state,
+    // new pairs are mixed, bonded pairs are kept even when they left the margin.
+    scratch_.clear();
+    const PairList& old = contacts_;
+    std::size_t a = 0, c = 0;
+    auto push_old = [&](std::size_t k) {
+        scratch_.key.push_back(old.key[k]);
+        scratch_.config.push_back(old.config[k]);
+        scratch_.state.push_back(old.state[k]);
+    };
+    while (a < old.size() || c < candidates_.size()) {
+        if (c == candidates_.size() || (a < old.size() && old.key[a] < candidates_[c])) {
+            if (old.state[a].bond == BondState::bonded) push_old(a);
+            else accumulate_retired(old.state[a]);
+            ++a;
+        } else if (a == old.size() || candidates_[c] < old.key[a]) {
+            const std::uint32_t i = key_first(candidates_[c]), j = key_second(candidates_[c]);
+            scratch_.key.push_back(candidates_[c]);
+            scratch_.config.push_back(
+                mix_ball_ball(settings_.model, b.radius[i], b.radius[j], b.mass[i], b.mass[j]));
+            scratch_.state.emplace_back();
+            ++c;
+        } else {
+            push_old(a);
+            ++a;
+            ++c;
+        }
+    }
+    std::swap(contacts_, scratch_);
+
+    // Ball-wall candidates (few walls: a direct loop), merged the same way.
+    candidates_.clear();
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        for (std::size_t i = 0; i < b.size(); ++i) {
+            const Vec2 p{b.x[i], b.y[i]};
+            const Vec2 q = closest_on_segment(p, walls_[w].p0, walls_[w].p1);
+            if ((q - p).norm() - b.radius[i] < margin_)
+                candidates_.push_back(pair_key(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(w)));
+        }
+    }
+    std::sort(candidates_.begin(), candidates_.end());
+    scratch_.clear();
+    const PairList& oldw = wall_contacts_;
+    a = 0;
+    c = 0;
+    while (a < oldw.size() || c < candidates_.size()) {
+        if (c == candidates_.size() || (a < oldw.size() && oldw.key[a] < candidates_[c])) {
+            accumulate_retired(oldw.state[a]);
+            ++a;
+        } else if (a == oldw.size() || candidates_[c] < oldw.key[a]) {
+            const std::uint32_t i = key_first(candidates_[c]), w = key_second(candidates_[c]);
+            scratch_.key.push_back(candidates_[c]);
+            scratch_.config.push_back(mix_ball_wall(walls_[w].material, b.radius[i], b.mass[i]));
+            scratch_.state.emplace_back();
+            ++c;
+        } else {
+            scratch_.key.push_back(oldw.key[a]);
+            scratch_.config.push_back(oldw.config[a]);
+            scratch_.state.push_back(oldw.state[a]);
+            ++a;
+            ++c;
+        }
+    }
+    std::swap(wall_contacts_, scratch_);
+
+    std::copy(b.x.begin(), b.x.end(), bodies_.x_ref.begin());
+    std::copy(b.y.begin(), b.y.end(), bodies_.y_ref.begin());
+    max_disp_since_build_ = 0.0;
+    wall_disp_since_build_ = 0.0;
+    build_gather_table();
+    out_fx_.resize(contacts_.size());
+    out_fy_.resize(contacts_.size());
+    out_t1_.resize(contacts_.size());
+    out_t2_.resize(contacts_.size());
+    ++rebuilds_;
+    need_rebuild_ = false;
+    compute_timestep();
+}
+
+void World::build_gather_table() {
+    const std::size_t n = bodies_.size();
+    gather_offset_.assign(n + 1, 0);
+    for (auto k : contacts_.key) {
+        ++gather_offset_[key_first(k) + 1];
+        ++gather_offset_[key_second(k) + 1];
+    }
+    for (std::size_t i = 0; i < n; ++i) gather_offset_[i + 1] += gather_offset_[i];
+    gather_.resize(gather_offset_[n]);
+    // fill in contact order; a cursor per body (reuse kn_sum_ storage would alias doubles, so
+    // the cursor is the offset table shifted by one, restored afterwards)
+    for (std::size_t c = 0; c < contacts_.size(); ++c) {
+        const auto i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
+        gather_[gather_offset_[i]++] = static_cast<std::uint32_t>(c << 1);
+        gather_[gather_offset_[j]++] = static_cast<std::uint32_t>((c << 1) | 1u);
+    }
+    for (std::size_t i = n; i > 0; --i) gather_offset_[i] = gather_offset_[i - 1];
+    gather_offset_[0] = 0;
+}
+
+void World::compute_timestep() {
+    // Two estimates per body, the smaller wins:
+    //  (1) PFC's: dt_i = sqrt(m / sum k_eff) with every contact's stiffness inflated by its own
+    //      dashpot, k / (sqrt(1+b^2) - b)^2 (physics.md §2, §7);
+    //  (2) the body's own damped oscillator: omega = sqrt(2 sum k / m), zeta = sqrt(2) sum c /
+    //      (2 sqrt(m sum k)) (the factor 2 bounds the coupled modes, Gershgorin), and
+    //      dt_i = (2 / omega) (sqrt(1+zeta^2) - zeta).
+    // (1) alone is not conservative when a body has many strongly damped contacts: with six
+    // contacts at beta = 0.5 the body-level damping ratio exceeds 1 and the lattice diverged at
+    // 0.8 of estimate (1) in our tests. At beta = 0, (2) is sqrt(2) above (1), so (1) governs and
+    // PFC's behaviour is unchanged.
+    const Bodies& b = bodies_;
+    const std::size_t n = b.size();
+    for (auto* v : {&kn_sum_, &ks_sum_, &krot_sum_, &kn_raw_, &ks_raw_, &krot_raw_, &cn_sum_, &cs_sum_, &crot_sum_})
+        std::fill(v->begin(), v->end(), 0.0);
+    auto add = [&](std::uint32_t i, const ContactConfig& cfg) {
+        const double r2 = b.radius[i] * b.radius[i];
+        kn_sum_[i] += cfg.dt_kn;
+        ks_sum_[i] += cfg.dt_ks;
+        krot_sum_[i] += cfg.pb_kn_inertia + cfg.dt_ks * r2;
+        kn_raw_[i] += cfg.kn + cfg.pb_kn_area;
+        ks_raw_[i] += cfg.ks + cfg.pb_ks_area;
+        krot_raw_[i] += cfg.pb_kn_inertia + (cfg.ks + cfg.pb_ks_area) * r2;
+        cn_sum_[i] += cfg.cn;
+        cs_sum_[i] += cfg.cs;
+        crot_sum_[i] += cfg.cs * r2;
+    };
+    for (std::size_t c = 0; c < contacts_.size(); ++c) {
+        add(key_first(contacts_.key[c]), contacts_.config[c]);
+        add(key_second(contacts_.key[c]), contacts_.config[c]);
+    }
+    for (std::size_t c = 0; c < wall_contacts_.size(); ++c)
+        add(key_first(wall_contacts_.key[c]), wall_contacts_.config[c]);
+
+    auto oscillator_limit = [](double mass, double k, double c) {
+        if (k <= 0.0) return std::numeric_limits<double>::infinity();
+        const double omega = std::sqrt(2.0 * k / mass);
+        const double zeta = std::sqrt(2.0) * c / (2.0 * std::sqrt(mass * k));
+        return 2.0 / omega * dashpot_timestep_factor(zeta);
+    };
+    double dt_min = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < n; ++i) {
+        if (b.fixed[i] == dof_all || b.inv_mass[i] == 0.0) continue;
+        // A body with no candidate contacts yet still gets the limit of one contact with a disk
+        // of its own size, so that a contact forming later cannot make the step unstable.
+        const ContactConfig self =
+            mix_ball_ball(settings_.model, b.radius[i], b.radius[i], b.mass[i], b.mass[i]);
+        const double r2 = b.radius[i] * b.radius[i];
+        const double ktran = std::max({kn_sum_[i], ks_sum_[i], self.dt_kn, self.dt_ks});
+        const double krot = std::max(krot_sum_[i], self.dt_ks * r2);
+        dt_min = std::min(dt_min, std::sqrt(b.mass[i] / ktran));
+        dt_min = std::min(dt_min, std::sqrt(b.inertia[i] / krot));
+        dt_min = std::min(dt_min, oscillator_limit(b.mass[i], kn_raw_[i], cn_sum_[i]));
+        dt_min = std::min(dt_min, oscillator_limit(b.mass[i], ks_raw_[i], cs_sum_[i]));
+        dt_min = std::min(dt_min, oscillator_limit(b.inertia[i], krot_raw_[i], crot_sum_[i]));
+    }
+    dt_critical_ = std::isfinite(dt_min) ? dt_min : 1.0;
+    dt_ = settings_.timestep ? *settings_.timestep : settings_.timestep_safety * dt_critical_;
+}
+
+std::size_t World::install_bonds(double gap_max, std::uint64_t seed) {
+    if (need_rebuild_) rebuild();
+    if (gap_max >= margin_)
+        throw InputError("/bond_gap", "installation gap " + std::to_string(gap_max) +
+                                          " m must be below the contact margin " +
+                                          std::to_string(margin_) + " m");
+    std::mt19937_64 rng(seed);
+    const BondDef& bd = settings_.model.bond;
+    std::size_t installed = 0;
+    for (std::size_t c = 0; c < contacts_.size(); ++c) {
+        const auto i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
+        const double gap = separation(i, j).norm() - bodies_.radius[i] - bodies_.radius[j];
+        if (gap > gap_max || contacts_.state[c].bond == BondState::bonded) continue;
+        const double ten = std::max(0.0, bd.pb_ten + bd.pb_ten_sd * normal_deviate(rng));
+        const double coh = std::max(0.0, bd.pb_coh + bd.pb_coh_sd * normal_deviate(rng));
+        demcal::install_bond(bd, bodies_.radius[i], bodies_.radius[j], ten, coh, contacts_.config[c],
+                     contacts_.state[c]);
+        ++installed;
+    }
+    compute_timestep();
+    return installed;
+}
+
+bool World::install_bond(std::uint32_t i, std::uint32_t j, std::uint64_t seed) {
+    if (i == j) return false;
+    if (need_rebuild_) rebuild();
+    if (i > j) std::swap(i, j);
+    const std::uint64_t key = pair_key(i, j);
+    auto it = std::lower_bound(contacts_.key.begin(), contacts_.key.end(), key);
+    const auto c = static_cast<std::size_t>(it - contacts_.key.begin());
+    if (it == contacts_.key.end() || *it != key) {
+        contacts_.key.insert(it, key);
+        contacts_.config.insert(contacts_.config.begin() + static_cast<long>(c),
+                                mix_ball_ball(settings_.model, bodies_.radius[i], bodies_.radius[j],
+                                              bodies_.mass[i], bodies_.mass[j]));
+        contacts_.state.insert(contacts_.state.begin() + static_cast<long>(c), ContactState{});
+    }
+    std::mt19937_64 rng(seed ^ key);
+    const BondDef& bd = settings_.model.bond;
+    const double ten = std::max(0.0, bd.pb_ten + bd.pb_ten_sd * normal_deviate(rng));
+    const double coh = std::max(0.0, bd.pb_coh + bd.pb_coh_sd * normal_deviate(rng));
+    demcal::install_bond(bd, bodies_.radius[i], bodies_.radius[j], ten, coh, contacts_.config[c], contacts_.state[c]);
+    build_gather_table();
+    out_fx_.resize(contacts_.size());
+    out_fy_.resize(contacts_.size());
+    out_t1_.resize(contacts_.size());
+    out_t2_.resize(contacts_.size());
+    compute_timestep();
+    return true;
+}
+
+void World::set_model(const ContactModelDef& model) {
+    settings_.model = model;
+    for (std::size_t c = 0; c < contacts_.size(); ++c) {
+        const auto i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
+        const ContactConfig old = contacts_.config[c];
+        ContactState& st = contacts_.state[c];
+        ContactConfig cfg =
+            mix_ball_ball(model, bodies_.radius[i], bodies_.radius[j], bodies_.mass[i], bodies_.mass[j]);
+        if (st.bond == BondState::bonded) {
+            const ContactState keep = st;
+            demcal::install_bond(model.bond, bodies_.radius[i], bodies_.radius[j], old.pb_ten, old.pb_coh, cfg, st);
+            st = keep;
+        }
+        contacts_.config[c] = cfg;
+    }
+    compute_timestep();
+}
+
+// ---------------------------------------------------------------------------------------------
+// the step
+
+void World::step(const RunContext& ctx) {
+    if (need_rebuild_) rebuild();
+    if (!e_initial_set_) {
+        e_initial_ = energy().balance();
+        e_initial_set_ = true;
+    }
+    integrate();
+    detect();
+    contact_forces(ctx.threads);
+    boundary_forces();
+    damping();
+    measure(ctx);
+}
+
+void World::run(std::uint64_t n, const RunContext& ctx) {
+    for (std::uint64_t k = 0; k < n; ++k) {
+        if ((k & 255u) == 0 && ctx.cancelled()) throw Cancelled();
+        step(ctx);
+    }
+}
+
+void World::integrate() {
+    Bodies& b = bodies_;
+    const double dt = dt_;
+    const double t_half = time_ + 0.5 * dt;
+    for (const auto& d : velocity_drivers_) {
+        const double v = d.fn.value(t_half);
+        for (auto i : d.bodies) (d.dof == dof_x ? b.vx[i] : b.vy[i]) = v;
+    }
+    for (auto& w : walls_) {
+        if (w.servo) {
+            const double measured = w.stress_along(w.servo_axis);
+            const double speed = std::clamp(w.servo_gain * (w.servo_target - measured),
+                                            -w.servo_max_speed, w.servo_max_speed);
+            w.velocity = w.servo_axis * speed;
+        }
+        const Vec2 dx = w.velocity * dt;
+        w.p0 += dx;
+        w.p1 += dx;
+        w.displacement += dx;
+    }
+
+    const std::size_t n = b.size();
+    double max_d2 = 0.0;
+    const bool periodic = settings_.periodic_x.has_value();
+    const double lo = periodic ? settings_.periodic_x->first : 0.0;
+    const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint8_t fixed = b.fixed[i];
+        if (!(fixed & dof_x)) b.vx[i] += dt * (b.fx[i] + b.dfx[i]) * b.inv_mass[i];
+        if (!(fixed & dof_y)) b.vy[i] += dt * (b.fy[i] + b.dfy[i]) * b.inv_mass[i];
+        if (!(fixed & dof_rot)) b.omega[i] += dt * (b.torque[i] + b.dtorque[i]) * b.inv_inertia[i];
+        b.x[i] += dt * b.vx[i];
+        b.y[i] += dt * b.vy[i];
+        b.theta[i] += dt * b.omega[i];
+        double ddx = b.x[i] - b.x_ref[i];
+        if (periodic) {
+            if (b.x[i] < lo || b.x[i] >= lo + period) b.x[i] -= period * std::floor((b.x[i] - lo) / period);
+            ddx = b.x[i] - b.x_ref[i];
+            ddx -= period * std::round(ddx / period);
+        }
+        const double ddy = b.y[i] - b.y_ref[i];
+        max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
+    }
+    max_disp_since_build_ = std::sqrt(max_d2);
+    double wall_step = 0.0;
+    for (const auto& w : walls_) wall_step = std::max(wall_step, w.velocity.norm() * dt);
+    wall_disp_since_build_ += wall_step;
+    time_ += dt;
+    ++steps_;
+}
+
+void World::detect() {
+    const double d = max_disp_since_build_;
+    if (2.0 * d >= margin_ || d + wall_disp_since_build_ >= margin_) rebuild();
+}
+
+void World::contact_forces(int threads) {
+    Bodies& b = bodies_;
+    const double dt = dt_;
+    const std::size_t nc = contacts_.size();
+    int broke = 0;
+    const std::uint64_t* keys = contacts_.key.data();
+    const ContactConfig* cfgs = contacts_.config.data();
+    ContactState* states = contacts_.state.data();
+    const bool periodic = settings_.periodic_x.has_value();
+    const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
+    (void)threads;
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : broke) if (nc >= parallel_min)
+    for (std::size_t c = 0; c < nc; ++c) {
+        const std::uint32_t i = key_first(keys[c]), j = key_second(keys[c]);
+        double dx = b.x[j] - b.x[i];
+        if (periodic) dx -= period * std::round(dx / period);
+        const double dy = b.y[j] - b.y[i];
+        const double dist = std::sqrt(dx * dx + dy * dy);
+        const double gap = dist - b.radius[i] - b.radius[j];
+        ContactState& st = states[c];
+        if (gap > 0.0 && st.bond != BondState::bonded) {
+            st.fn = st.fs = st.fdn = st.fds = 0.0;
+            st.slipping = false;
+            out_fx_[c] = out_fy_[c] = out_t1_[c] = out_t2_[c] = 0.0;
+            continue;
+        }
+        const Vec2 n = dist > 0.0 ? Vec2{dx / dist, dy / dist} : Vec2{1.0, 0.0};
+        const Vec2 t = n.perp();
+        const Vec2 r1 = n * (b.radius[i] + 0.5 * gap);  // x_c - x_i
+        const Vec2 r2 = r1 - Vec2{dx, dy};              // x_c - x_j
+        const Vec2 v1{b.vx[i] - b.omega[i] * r1.y, b.vy[i] + b.omega[i] * r1.x};
+        const Vec2 v2{b.vx[j] - b.omega[j] * r2.y, b.vy[j] + b.omega[j] * r2.x};
+        const Vec2 vrel = v2 - v1;
+        ContactKinematics kin;
+        kin.gap = gap;
+        if (!at_rest_) {
+            kin.d_dn = -vrel.dot(n) * dt;
+            kin.d_ds = vrel.dot(t) * dt;
+            kin.d_theta = (b.omega[j] - b.omega[i]) * dt;
+        }
+        kin.dt = dt;
+        const ContactResultant r = update_contact(cfgs[c], st, kin);
+        const Vec2 f2 = n * r.fn + t * r.fs;
+        out_fx_[c] = f2.x;
+        out_fy_[c] = f2.y;
+        out_t2_[c] = r2.cross(f2) + r.moment;
+        out_t1_[c] = -r1.cross(f2) - r.moment;
+        if (r.broke) ++broke;
+    }
+
+    const std::size_t n = b.size();
+    const std::uint32_t* off = gather_offset_.data();
+    const std::uint32_t* g = gather_.data();
+#pragma omp parallel for num_threads(threads) schedule(static) if (n >= parallel_min)
+    for (std::size_t i = 0; i < n; ++i) {
+        double fx = 0.0, fy = 0.0, tq = 0.0;
+        for (std::uint32_t e = off[i]; e < off[i + 1]; ++e) {
+            const std::uint32_t c = g[e] >> 1;
+            if (g[e] & 1u) {
+                fx += out_fx_[c];
+                fy += out_fy_[c];
+                tq += out_t2_[c];
+            } else {
+                fx -= out_fx_[c];
+                fy -= out_fy_[c];
+                tq += out_t1_[c];
+            }
+        }
+        b.fx[i] = fx;
+        b.fy[i] = fy;
+        b.torque[i] = tq;
+    }
+    if (broke > 0) bonds_broke_ = true;
+}
+
+void World::boundary_forces() {
+    Bodies& b = bodies_;
+    const double dt = dt_;
+    for (auto& w : walls_) {
+        w.force_prev = w.force;
+        w.force = {};
+    }
+    for (std::size_t c = 0; c < wall_contacts_.size(); ++c) {
+        const std::uint32_t i = key_first(wall_contacts_.key[c]), wi = key_second(wall_contacts_.key[c]);
+        Wall& w = walls_[wi];
+        ContactState& st = wall_contacts_.state[c];
+        const Vec2 p{b.x[i], b.y[i]};
+        const Vec2 d = closest_on_segment(p, w.p0, w.p1) - p;  // from the ball to the wall
+        const double dist = d.norm();
+        const double gap = dist - b.radius[i];
+        if (gap > 0.0) {
+            st.fn = st.fs = st.fdn = st.fds = 0.0;
+            st.slipping = false;
+            continue;
+        }
+        const Vec2 n = dist > 0.0 ? d * (1.0 / dist) : Vec2{1.0, 0.0};
+        const Vec2 t = n.perp();
+        const Vec2 r1 = n * (b.radius[i] + 0.5 * gap);
+        const Vec2 v1{b.vx[i] - b.omega[i] * r1.y, b.vy[i] + b.omega[i] * r1.x};
+        const Vec2 vrel = w.velocity - v1;
+        ContactKinematics kin;
+        kin.gap = gap;
+        if (!at_rest_) {
+            kin.d_dn = -vrel.dot(n) * dt;
+            kin.d_ds = vrel.dot(t) * dt;
+            kin.d_theta = -b.omega[i] * dt;
+        }
+        kin.dt = dt;
+        const ContactResultant r = update_contact(wall_contacts_.config[c], st, kin);
+        const Vec2 f_wall = n * r.fn + t * r.fs;  // on the wall (piece 2)
+        b.fx[i] -= f_wall.x;
+        b.fy[i] -= f_wall.y;
+        b.torque[i] += -r1.cross(f_wall);
+        w.force += f_wall;
+    }
+    if (at_rest_) {
+        for (std::size_t m = 0; m < constrained_.size(); ++m) {
+            constrained_fx_prev_[m] = b.fx[constrained_[m]];
+            constrained_fy_prev_[m] = b.fy[constrained_[m]];
+            constrained_t_prev_[m] = b.torque[constrained_[m]];
+        }
+        return;
+    }
+    // Work done on the disks by the walls: the disks feel -force; trapezoid over the step.
+    for (const auto& w : walls_)
+        e_boundary_work_ -= 0.5 * (w.force_prev + w.force).dot(w.velocity * dt);
+
+    for (const auto& a : absorbers_) {
+        const std::uint32_t i = a.body;
+        const Vec2 v{b.vx[i], b.vy[i]};
+        const Vec2 t = a.normal.perp();
+        const double vn = v.dot(a.normal), vt = v.dot(t);
+        const Vec2 f = a.normal * (-a.cn * vn) + t * (-a.cs * vt);
+        b.fx[i] += f.x;
+        b.fy[i] += f.y;
+        e_absorbed_ += (a.cn * vn * vn + a.cs * vt * vt) * dt;
+    }
+
+    std::size_t k = 0;
+    for (const auto& d : force_drivers_) {
+        const double value = d.fn.value(time_);
+        for (std::size_t m = 0; m < d.bodies.size(); ++m, ++k) {
+            const std::uint32_t i = d.bodies[m];
+            const Vec2 f = d.direction * (d.scale[m] * value);
+            b.fx[i] += f.x;
+            b.fy[i] += f.y;
+            // trapezoid over the step's displacement, as for the walls
+            e_boundary_work_ += 0.5 * ((force_driver_prev_[2 * k] + f.x) * b.vx[i] +
+                                       (force_driver_prev_[2 * k + 1] + f.y) * b.vy[i]) * dt;
+            force_driver_prev_[2 * k] = f.x;
+            force_driver_prev_[2 * k + 1] = f.y;
+        }
+    }
+
+    // Constrained (prescribed) DOFs: their kinetic energy is not in the ledger; the work they
+    // do on the rest is minus the work the rest does on them.
+    for (std::size_t m = 0; m < constrained_.size(); ++m) {
+        const std::uint32_t i = constrained_[m];
+        if (b.fixed[i] & dof_x) e_boundary_work_ -= 0.5 * (constrained_fx_prev_[m] + b.fx[i]) * b.vx[i] * dt;
+        if (b.fixed[i] & dof_y) e_boundary_work_ -= 0.5 * (constrained_fy_prev_[m] + b.fy[i]) * b.vy[i] * dt;
+        if (b.fixed[i] & dof_rot)
+            e_boundary_work_ -= 0.5 * (constrained_t_prev_[m] + b.torque[i]) * b.omega[i] * dt;
+        constrained_fx_prev_[m] = b.fx[i];
+        constrained_fy_prev_[m] = b.fy[i];
+        constrained_t_prev_[m] = b.torque[i];
+    }
+}
+
+void World::damping() {
+    Bodies& b = bodies_;
+    const std::size_t n = b.size();
+    const double dt = dt_;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double alpha = b.local_damping[i];
+        if (alpha == 0.0) {
+            b.dfx[i] = b.dfy[i] = b.dtorque[i] = 0.0;
+            continue;
+        }
+        // F_loc = -alpha |F| sign(v) per degree of freedom (physics.md §2)
+        auto damp = [&](double f, double v) { return v == 0.0 ? 0.0 : -alpha * std::abs(f) * (v > 0.0 ? 1.0 : -1.0); };
+        b.dfx[i] = (b.fixed[i] & dof_x) ? 0.0 : damp(b.fx[i], b.vx[i]);
+        b.dfy[i] = (b.fixed[i] & dof_y) ? 0.0 : damp(b.fy[i], b.vy[i]);
+        b.dtorque[i] = (b.fixed[i] & dof_rot) ? 0.0 : damp(b.torque[i], b.omega[i]);
+        b.e_local[i] -= (b.dfx[i] * b.vx[i] + b.dfy[i] * b.vy[i] + b.dtorque[i] * b.omega[i]) * dt;
+    }
+}
+
+void World::clear_broken_bond_configs() {
+    for (std::size_t c = 0; c < contacts_.size(); ++c) {
+        ContactConfig& cfg = contacts_.config[c];
+        if (contacts_.state[c].bond != BondState::bonded && cfg.pb_area > 0.0) {
+            cfg.dt_kn -= cfg.pb_kn_area;
+            cfg.dt_ks -= cfg.pb_ks_area;
+            cfg.pb_kn_area = cfg.pb_ks_area = cfg.pb_kn_inertia = 0.0;
+            cfg.pb_area = cfg.pb_inertia = cfg.pb_radius = 0.0;
+        }
+    }
+}
+
+void World::measure(const RunContext& ctx) {
+    if (bonds_broke_) {
+        // The stiffness dropped: the timestep may grow (physics.md §1.3).
+        clear_broken_bond_configs();
+        compute_timestep();
+        bonds_broke_ = false;
+    }
+    if (settings_.guard_interval <= 0 || steps_ % static_cast<std::uint64_t>(settings_.guard_interval) != 0)
+        return;
+    const Bodies& b = bodies_;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < b.size(); ++i) sum += b.x[i] + b.y[i] + b.vx[i] + b.vy[i] + b.omega[i];
+    const EnergyLedger e = energy();
+    std::ostringstream why;
+    if (!std::isfinite(sum) || !std::isfinite(e.balance())) {
+        why << "non-finite positions, velocities or energies at step " << steps_;
+    } else {
+        // An unstable explicit step creates energy from nothing: the ledger stops closing.
+        const double scale = e.stored() + e.dissipated() + std::abs(e.boundary_work) + std::abs(e_initial_);
+        const double residual = std::abs(e.balance() - e_initial_);
+        if (scale > 0.0 && residual > 0.5 * scale && e.stored() > 2.0 * std::abs(e_initial_))
+            why << "energy blow-up at step " << steps_ << " (the energy ledger no longer closes: "
+                << residual << " J created out of " << scale << " J)";
+    }
+    if (why.tellp() > 0) {
+        why << "; timestep " << dt_ << " s against a damped stability estimate of " << dt_critical_
+            << " s (dp_nratio = " << settings_.model.linear.dp_nratio
+            << ", dp_sratio = " << settings_.model.linear.dp_sratio
+            << "). Lower the timestep or timestep_safety, or check for overlapping disks.";
+        throw RunError(why.str());
+    }
+    (void)ctx;
+}
+
+// ---------------------------------------------------------------------------------------------
+// observation
+
+Vec2 World::synced_velocity(std::uint32_t i) const {
+    const Bodies& b = bodies_;
+    const double h = 0.5 * dt_;
+    return {(b.fixed[i] & dof_x) ? b.vx[i] : b.vx[i] + h * (b.fx[i] + b.dfx[i]) * b.inv_mass[i],
+            (b.fixed[i] & dof_y) ? b.vy[i] : b.vy[i] + h * (b.fy[i] + b.dfy[i]) * b.inv_mass[i]};
+}
+
+double World::synced_omega(std::uint32_t i) const {
+    const Bodies& b = bodies_;
+    return (b.fixed[i] & dof_rot) ? b.omega[i]
+                                  : b.omega[i] + 0.5 * dt_ * (b.torque[i] + b.dtorque[i]) * b.inv_inertia[i];
+}
+
+EnergyLedger World::energy() const {
+    EnergyLedger e;
+    const Bodies& b = bodies_;
+    for (std::uint32_t i = 0; i < b.size(); ++i) {
+        const Vec2 v = synced_velocity(i);
+        const double w = synced_omega(i);
+        if (!(b.fixed[i] & dof_x)) e.kinetic += 0.5 * b.mass[i] * v.x * v.x;
+        if (!(b.fixed[i] & dof_y)) e.kinetic += 0.5 * b.mass[i] * v.y * v.y;
+        if (!(b.fixed[i] & dof_rot)) e.kinetic += 0.5 * b.inertia[i] * w * w;
+        e.local_damping += b.e_local[i];
+    }
+    for (const PairList* list : {&contacts_, &wall_contacts_}) {
+        for (std::size_t c = 0; c < list->size(); ++c) {
+            const ContactState& st = list->state[c];
+            e.strain_linear += linear_strain_energy(list->config[c], st);
+            e.strain_bond += bond_strain_energy(list->config[c], st);
+            e.dashpot += st.e_dashpot;
+            e.slip += st.e_slip;
+            e.bond_break += st.e_break;
+        }
+    }
+    e.dashpot += e_retired_dashpot_;
+    e.slip += e_retired_slip_;
+    e.bond_break += e_retired_break_;
+    e.absorbed = e_absorbed_;
+    e.boundary_work = e_boundary_work_;
+    return e;
+}
+
+std::size_t World::memory_bytes() const {
+    auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+    const Bodies& b = bodies_;
+    std::size_t n = 0;
+    for (const auto* v : {&b.x, &b.y, &b.vx, &b.vy, &b.omega, &b.fx, &b.fy, &b.torque, &b.dfx, &b.dfy,
+                          &b.dtorque, &b.radius, &b.inv_mass, &b.inv_inertia, &b.mass, &b.inertia,
+                          &b.theta, &b.local_damping, &b.x_ref, &b.y_ref, &b.e_local, &out_fx_, &out_fy_,
+                          &out_t1_, &out_t2_, &kn_sum_, &ks_sum_, &krot_sum_, &kn_raw_, &ks_raw_,
+                          &krot_raw_, &cn_sum_, &cs_sum_, &crot_sum_})
+        n += bytes(*v);
+    n += bytes(b.fixed);
+    for (const PairList* l : {&contacts_, &wall_contacts_, &scratch_})
+        n += bytes(l->key) + bytes(l->config) + bytes(l->state);
+    n += bytes(candidates_) + bytes(gather_) + bytes(gather_offset_);
+    return n;
+}
+
+BondCounts World::bond_counts() const {
+    BondCounts n;
+    for (const auto& st : contacts_.state) {
+        if (st.bond == BondState::bonded) ++n.intact;
+        else if (st.bond == BondState::broken_tension) ++n.broken_tension;
+        else if (st.bond == BondState::broken_shear) ++n.broken_shear;
+    }
+    return n;
+}
+
+std::size_t World::contacts_touching() const {
+    std::size_t n = 0;
+    for (std::size_t c = 0; c < contacts_.size(); ++c) {
+        const auto i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
+        if (separation(i, j).norm() - bodies_.radius[i] - bodies_.radius[j] <= 0.0) ++n;
+    }
+    return n;
+}
+
+std::vector<int> World::coordination() const {
+    std::vector<int> z(bodies_.size(), 0);
+    for (std::size_t c = 0; c < contacts_.size(); ++c) {
+        const auto i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
+        const bool touching = separation(i, j).norm() - bodies_.radius[i] - bodies_.radius[j] <= 0.0;
+        if (touching || contacts_.state[c].bond == BondState::bonded) {
+            ++z[i];
+            ++z[j];
+        }
+    }
+    for (std::size_t c = 0; c < wall_contacts_.size(); ++c) {
+        const auto i = key_first(wall_contacts_.key[c]);
+        if (wall_contacts_.state[c].fn > 0.0) ++z[i];
+    }
+    return z;
+}
+
+}  // namespace demcal

@@ -1,0 +1,236 @@
+#pragma once
+// World: a 2D DEM system of disks and straight walls, advanced by one explicit step at a time.
+//
+// Design note.
+// - The step is a named list of stages, written once (step()):
+//     integrate -> detect contacts -> contact & bond forces (+ breakage) -> boundaries
+//     -> local damping -> measure (energy, guards)
+//   Velocities live at half steps, positions at full steps (velocity Verlet / leapfrog as PFC,
+//   physics.md §2); the dashpots see the step's relative displacement over dt.
+// - Contacts are found on a cell grid with a Verlet margin: every pair closer than `margin` is a
+//   candidate and keeps its state; the list is rebuilt only when some body has moved more than
+//   half the margin. Bonded pairs stay in the list whatever their distance.
+// - Determinism: contact forces are computed in parallel into per-contact slots and gathered
+//   per body in a fixed order (a CSR table built with the list), so the result is bit-identical
+//   for any thread count. Energy sums are serial at record time.
+// - No heap allocation in the step loop once the buffers have grown to their working size
+//   (rebuilds reuse capacity).
+// - Rejected: per-thread force buffers (non-deterministic summation order), linked cells with
+//   pointers (poor locality), full O(N^2) search.
+
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/bodies.h"
+#include "core/contact_model.h"
+#include "core/energy.h"
+#include "core/neighbor_grid.h"
+#include "core/run_context.h"
+#include "core/vec2.h"
+
+namespace demcal {
+
+// A time function for boundary drivers.
+struct TimeFunction {
+    enum class Kind { constant, ramp, one_minus_cos_pulse };
+    Kind kind = Kind::constant;
+    double amplitude = 0.0;   // value (or peak) in the driver's unit
+    double frequency = 0.0;   // [Hz] for the pulse: v = A/2 (1 - cos 2 pi f t), 0 <= t <= 1/f
+    double ramp_time = 0.0;   // [s] for ramp: linear from 0 to A over ramp_time, then A
+    double value(double t) const;
+};
+
+// A straight rigid wall segment p0 -> p1 interacting with disks on either side.
+struct Wall {
+    Vec2 p0, p1;             // [m]
+    Vec2 velocity;           // [m/s] prescribed translation velocity
+    WallMaterial material;
+    // Servo control (physics.md §3.2): velocity along `servo_axis` (unit, pointing into the
+    // material) = gain * (target - measured stress), capped at servo_max_speed.
+    bool servo = false;
+    Vec2 servo_axis;
+    double servo_target = 0.0;     // [Pa] target normal stress on the wall
+    double servo_gain = 0.0;       // [m/(s Pa)]
+    double servo_max_speed = 0.0;  // [m/s]
+    // runtime
+    Vec2 force;              // [N] force the disks exert on the wall in the last step
+    Vec2 force_prev;         // [N]
+    Vec2 displacement;       // [m] since creation
+    double length() const { return (p1 - p0).norm(); }
+    // Normal stress on the wall from the disks [Pa], measured along servo_axis (t = 1 m).
+    double stress_along(Vec2 axis) const { return -force.dot(axis) / length(); }
+};
+
+// Prescribes the velocity of some bodies along one axis (a fixed DOF): e.g. the wave source.
+struct VelocityDriver {
+    std::vector<std::uint32_t> bodies;
+    Dof dof = dof_x;        // dof_x or dof_y
+    TimeFunction fn;        // [m/s]
+};
+
+// Applies an external force to some bodies: F = scale[k] * fn(t) along `direction`.
+struct ForceDriver {
+    std::vector<std::uint32_t> bodies;
+    std::vector<double> scale;  // [N per unit of fn]
+    Vec2 direction{1.0, 0.0};
+    TimeFunction fn;
+};
+
+// A viscous (Lysmer) boundary dashpot from a body to the fixed ground:
+// F = -cn (v.n) n - cs (v.t) t  (physics.md §5.2).
+struct Absorber {
+    std::uint32_t body = 0;
+    Vec2 normal{1.0, 0.0};
+    double cn = 0.0;  // [N s/m]
+    double cs = 0.0;  // [N s/m]
+};
+
+struct WorldSettings {
+    ContactModelDef model;
+    double timestep_safety = 0.8;       // [-] f_s in dt = f_s * min_i dt_i
+    std::optional<double> timestep;     // [s] override of the automatic timestep
+    double margin_fraction = 0.2;       // [-] Verlet margin as a fraction of the mean radius
+    std::optional<std::pair<double, double>> periodic_x;  // [m] [x_min, x_max) when periodic
+    int guard_interval = 200;           // steps between NaN / blow-up checks
+};
+
+// One contact between two bodies (i < j) or a body and a wall.
+struct PairList {
+    std::vector<std::uint64_t> key;  // (i << 32) | j, sorted ascending
+    std::vector<ContactConfig> config;
+    std::vector<ContactState> state;
+    std::size_t size() const { return key.size(); }
+    void clear() { key.clear(); config.clear(); state.clear(); }
+};
+
+struct BondCounts {
+    std::size_t intact = 0, broken_tension = 0, broken_shear = 0;
+};
+
+class World {
+public:
+    explicit World(WorldSettings settings);
+
+    // ---- configuration (before or between runs) ----
+    Bodies& bodies() { return bodies_; }
+    const Bodies& bodies() const { return bodies_; }
+    std::vector<Wall>& walls() { return walls_; }
+    const std::vector<Wall>& walls() const { return walls_; }
+    std::vector<VelocityDriver>& velocity_drivers() { return velocity_drivers_; }
+    std::vector<ForceDriver>& force_drivers() { return force_drivers_; }
+    std::vector<Absorber>& absorbers() { return absorbers_; }
+    WorldSettings& settings() { return settings_; }
+    const WorldSettings& settings() const { return settings_; }
+
+    // Call after adding/removing bodies or walls, or changing radii, masses, fixity or the model:
+    // rebuilds the contact list and the timestep. Contact state of surviving pairs is kept.
+    void refresh();
+
+    // Installs parallel bonds at every ball-ball contact with gap <= gap_max [m]; strengths
+    // scattered with the model's *_sd and this seed. Returns the number of bonds installed.
+    std::size_t install_bonds(double gap_max, std::uint64_t seed);
+    // Installs a bond on one pair (it becomes a contact if it was not). Returns false if i == j.
+    bool install_bond(std::uint32_t i, std::uint32_t j, std::uint64_t seed);
+    // Replaces the model (e.g. friction assigned after packing); re-mixes every contact config
+    // and keeps bonds and forces.
+    void set_model(const ContactModelDef& model);
+
+    // ---- running ----
+    // Advances one step. Throws RunError on NaN or energy blow-up (checked every guard_interval).
+    void step(const RunContext& ctx);
+    // Advances n steps, polling ctx for cancellation every few hundred steps.
+    void run(std::uint64_t n, const RunContext& ctx);
+
+    // ---- observation ----
+    double time() const { return time_; }
+    std::uint64_t step_count() const { return steps_; }
+    double timestep() const { return dt_; }
+    // Stable timestep estimate without the safety factor [s], and the dashpot ratio that sets it.
+    double critical_timestep() const { return dt_critical_; }
+    const PairList& contacts() const { return contacts_; }
+    const PairList& wall_contacts() const { return wall_contacts_; }
+    EnergyLedger energy() const;
+    BondCounts bond_counts() const;
+    std::size_t contacts_touching() const;
+    // Per-body contact count (touching or bonded), e.g. for floater detection.
+    std::vector<int> coordination() const;
+    // Velocity at the full step (synchronised with positions) of body i.
+    Vec2 synced_velocity(std::uint32_t i) const;
+    double synced_omega(std::uint32_t i) const;
+    std::uint64_t rebuild_count() const { return rebuilds_; }
+    // Bytes held by the world's arrays (capacity), for the memory figures of the benchmarks.
+    std::size_t memory_bytes() const;
+    // Minimum-image separation x_j - x_i.
+    Vec2 separation(std::uint32_t i, std::uint32_t j) const;
+    // Drops all contact state and bonds (e.g. after genesis resizes everything).
+    void clear_contacts();
+
+private:
+    // stages
+    void integrate();
+    void detect();
+    void contact_forces(int threads);
+    void boundary_forces();
+    void damping();
+    void measure(const RunContext& ctx);
+
+    void rebuild();
+    void build_gather_table();
+    void compute_timestep();
+    void wrap_periodic(std::uint32_t i);
+    void accumulate_retired(const ContactState& st);
+    void clear_broken_bond_configs();
+
+    WorldSettings settings_;
+    Bodies bodies_;
+    std::vector<Wall> walls_;
+    std::vector<VelocityDriver> velocity_drivers_;
+    std::vector<ForceDriver> force_drivers_;
+    std::vector<Absorber> absorbers_;
+
+    PairList contacts_;       // ball-ball
+    PairList wall_contacts_;  // (body << 32) | wall
+    PairList scratch_;        // rebuild buffer (swapped with contacts_)
+    std::vector<std::uint64_t> candidates_;
+    NeighborGrid grid_;
+
+    // per-contact resultants from the force stage: force on piece 2 (x, y), torques on 1 and 2
+    std::vector<double> out_fx_, out_fy_, out_t1_, out_t2_;
+    // CSR gather table: body b's contacts are gather_[offset_[b] .. offset_[b+1]), each entry
+    // (contact index << 1) | side, side 1 = the body is piece 2
+    std::vector<std::uint32_t> gather_offset_;
+    std::vector<std::uint32_t> gather_;
+
+    // constrained DOFs, for the boundary work: force of the material on them (previous step)
+    std::vector<std::uint32_t> constrained_;
+    std::vector<double> constrained_fx_prev_, constrained_fy_prev_, constrained_t_prev_;
+    std::vector<double> force_driver_prev_;  // [N] per driven body, x then y, flattened
+    // timestep scratch, per body
+    std::vector<double> kn_sum_, ks_sum_, krot_sum_;     // dashpot-inflated (PFC)
+    std::vector<double> kn_raw_, ks_raw_, krot_raw_;     // plain stiffness sums
+    std::vector<double> cn_sum_, cs_sum_, crot_sum_;     // dashpot coefficient sums
+
+    double time_ = 0.0;
+    std::uint64_t steps_ = 0;
+    double dt_ = 0.0;
+    double dt_critical_ = 0.0;
+    double margin_ = 0.0;
+    double max_disp_since_build_ = 0.0;
+    double wall_disp_since_build_ = 0.0;
+    std::uint64_t rebuilds_ = 0;
+    bool need_rebuild_ = true;
+    bool bonds_broke_ = false;
+    bool at_rest_ = false;  // force evaluation of the current configuration, no motion
+
+    // energy bookkeeping not held by live contacts or bodies
+    double e_retired_dashpot_ = 0.0, e_retired_slip_ = 0.0, e_retired_break_ = 0.0;
+    double e_boundary_work_ = 0.0;  // [J] work done on the disks by walls, drivers, constraints
+    double e_absorbed_ = 0.0;       // [J] taken by absorbers
+    double e_initial_ = 0.0;        // [J] ledger total at the first step, for the guard
+    bool e_initial_set_ = false;
+};
+
+}  // namespace demcal

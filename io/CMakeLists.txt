@@ -1,0 +1,14 @@
+# demcal_io: JSON <-> the core's Def/Result structs, and the scene registry. The only layer that
+# knows both the core and JSON; the runner and the server build on it.
+add_library(demcal_io STATIC
+  custom_json.cpp
+  job.cpp
+  json_reader.cpp
+  model_json.cpp
+  provenance.cpp
+  scene_registry.cpp
+)
+target_include_directories(demcal_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(demcal_io PUBLIC demcal_core nlohmann_json::nlohmann_json PRIVATE demcal_warnings)
+set_source_files_properties(provenance.cpp PROPERTIES COMPILE_DEFINITIONS
+  "DEMCAL_VERSION=\"${PROJECT_VERSION}\";DEMCAL_GIT_REVISION=\"${DEMCAL_GIT_REVISION}\";DEMCAL_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")

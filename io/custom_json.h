@@ -1,0 +1,20 @@
+#pragma once
+// JSON <-> the custom scene's CustomDef / CustomResult (documented in README, "The custom scene").
+
+#include <nlohmann/json.hpp>
+
+#include "core/scene_custom.h"
+
+namespace demcal::io {
+
+// Throws InputError naming the field.
+CustomDef custom_def_from_json(const nlohmann::json& params);
+nlohmann::json custom_def_to_json(const CustomDef& def);
+nlohmann::json custom_result_to_json(const CustomResult& result);
+
+// Shared pieces for other scenes' JSON.
+nlohmann::json ledger_to_json(const EnergyLedger& e);
+nlohmann::json history_to_json(const std::vector<Series>& history);
+Vec2 vec2_from_json(const nlohmann::json& v, const std::string& pointer);
+
+}  // namespace demcal::io

@@ -1,0 +1,63 @@
+#pragma once
+// The scene registry: the one table of scene kinds, shared by demcal-run and the job server.
+//
+// A job is {"scene": <kind>, "params": {...}}. Leaf scenes (custom, genesis, ucs, wave) run in one
+// process from start to end. Composite scenes (sweep, calibrate) are driven by plan(): given the
+// results of the children that have finished, it says which children to run next or returns the
+// final result. demcal-run drives plan() in-process with a thread pool; the server drives it by
+// queueing the children as ordinary jobs on its worker pool. Both therefore compute the same thing.
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/run_context.h"
+
+namespace demcal::io {
+
+using nlohmann::json;
+
+struct FieldError {
+    std::string pointer;  // JSON pointer into params, e.g. "/dp_nratio"
+    std::string message;  // says the value and the valid range
+};
+
+struct SceneInfo {
+    std::string id;           // "custom", "genesis", "ucs", "wave", "sweep", "calibrate"
+    std::string title;        // one line
+    std::string description;  // a paragraph
+    bool composite = false;   // sweep/calibrate: run through plan()
+};
+
+// All scene kinds, in a fixed order.
+const std::vector<SceneInfo>& scene_kinds();
+const SceneInfo* find_scene(std::string_view id);
+
+// Validates params for a scene (unknown keys, types, ranges). Empty result = valid.
+std::vector<FieldError> validate(std::string_view scene, const json& params);
+
+// Parameters after defaults (the object stored in a result's provenance). Throws InputError.
+json resolved_params(std::string_view scene, const json& params);
+
+// Rough job size: particles x steps (for the server's job-size cap). Throws InputError.
+double estimate_cost(std::string_view scene, const json& params);
+
+// Runs a leaf scene to its result JSON. Throws InputError (bad params) or RunError (run failed).
+json run_leaf(std::string_view scene, const json& params, const RunContext& ctx);
+
+// One step of a composite scene.
+struct Plan {
+    std::vector<json> next;      // child jobs to run now: each {"scene": ..., "params": ...}
+    std::optional<json> result;  // set when the composite is finished
+    json partial;                // the result so far (visible while it runs)
+};
+// children: the finished children's results, in the order plan() asked for them.
+Plan plan(std::string_view scene, const json& params, const std::vector<json>& children);
+
+// Runs any scene in-process (composites drive plan() with ctx.threads workers). Used by demcal-run.
+json run_scene(std::string_view scene, const json& params, const RunContext& ctx);
+
+}  // namespace demcal::io

@@ -1,0 +1,64 @@
+// Determinism (STYLE §11): thread count does not change a single bit, and a small bonded run
+// reproduces a recorded state hash. A deliberate physics change updates kRecordedHash in the
+// same commit (the test prints the new value).
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <iostream>
+
+#include "tests/core/world_fixture.h"
+
+using namespace demcal;
+using namespace demcal::test;
+
+namespace {
+
+std::uint64_t fnv1a(const std::vector<double>& v, std::uint64_t h) {
+    for (double x : v) {
+        unsigned char bytes[sizeof(double)];
+        std::memcpy(bytes, &x, sizeof x);
+        for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+    }
+    return h;
+}
+
+std::uint64_t state_hash(const World& w) {
+    std::uint64_t h = 1469598103934665603ull;
+    for (const auto* v : {&w.bodies().x, &w.bodies().y, &w.bodies().vx, &w.bodies().vy, &w.bodies().omega})
+        h = fnv1a(*v, h);
+    return h;
+}
+
+// 60 x 60 disks: enough contacts (~10^4) for the force loop to run in parallel.
+World run_small(int threads) {
+    CustomDef d = bonded_lattice(60, 60, 1e-3, 1e-4, 5e-2, 42);
+    d.model.linear.dp_nratio = 0.2;
+    d.model.linear.fric = 0.5;
+    d.model.bond.pb_ten = 2e6;  // weak enough that some bonds break
+    d.model.bond.pb_coh = 4e6;
+    World w = build_world(d);
+    RunContext ctx;
+    ctx.threads = threads;
+    w.run(600, ctx);
+    return w;
+}
+
+constexpr std::uint64_t kRecordedHash = 13191882967989348018ull;  // set from the printed value on a physics change
+
+}  // namespace
+
+TEST(Determinism, OneAndTwoThreadsAreBitIdentical) {
+    const World a = run_small(1);
+    const World b = run_small(2);
+    EXPECT_EQ(state_hash(a), state_hash(b));
+    EXPECT_EQ(a.bond_counts().broken_tension, b.bond_counts().broken_tension);
+}
+
+TEST(Determinism, SmallBondedRunReproducesRecordedHash) {
+    const World w = run_small(1);
+    EXPECT_GT(w.bond_counts().broken_tension + w.bond_counts().broken_shear, 0u);
+    const std::uint64_t h = state_hash(w);
+    std::cout << "[ report ] state hash " << h << "\n";
+    EXPECT_EQ(h, kRecordedHash);
+}

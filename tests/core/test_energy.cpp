@@ -1,0 +1,109 @@
+// Energy conservation and the ledger (physics.md §1.4, §2; issue: verification tests 3 and 4).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+#include "tests/core/world_fixture.h"
+
+using namespace demcal;
+using namespace demcal::test;
+
+namespace {
+
+constexpr double r = 1e-3;
+
+// Total energy (stored + dissipated - work) sampled every `every` steps.
+std::vector<double> energy_series(World& w, int steps, int every) {
+    RunContext ctx;
+    std::vector<double> e;
+    for (int k = 0; k < steps; ++k) {
+        w.step(ctx);
+        if (k % every == 0) e.push_back(total_energy(w));
+    }
+    return e;
+}
+
+double mean(const std::vector<double>& v, std::size_t from, std::size_t to) {
+    return std::accumulate(v.begin() + static_cast<long>(from), v.begin() + static_cast<long>(to), 0.0) /
+           static_cast<double>(to - from);
+}
+
+double stddev(const std::vector<double>& v) {
+    const double m = mean(v, 0, v.size());
+    double s = 0.0;
+    for (double x : v) s += (x - m) * (x - m);
+    return std::sqrt(s / static_cast<double>(v.size()));
+}
+
+}  // namespace
+
+TEST(Energy, FluctuationFallsAsTimestepSquared) {
+    CustomDef d = bonded_lattice(12, 12, r, 1e-4, 1e-3, 11);
+    World probe = build_world(d);
+    const double dt = probe.timestep();
+    const double span = 4000 * dt;  // same simulated time for both
+    auto fluctuation = [&](double step) {
+        CustomDef dd = d;
+        dd.timestep = step;
+        World w = build_world(dd);
+        const int n = static_cast<int>(std::lround(span / step));
+        return stddev(energy_series(w, n, 1));
+    };
+    const double f1 = fluctuation(dt), f2 = fluctuation(0.5 * dt);
+    const double ratio = f1 / f2;  // 4 for a second-order integrator
+    EXPECT_GT(ratio, 3.0) << f1 << " vs " << f2;
+    EXPECT_LT(ratio, 5.5) << f1 << " vs " << f2;
+}
+
+TEST(Energy, DampedLedgerClosesAndResidualShrinksWithTimestep) {
+    // Dashpots in normal and shear take the initial kinetic energy; the ledger must account for
+    // it: |stored + dissipated - work - initial| <= 0.1 % of the input energy.
+    CustomDef d = bonded_lattice(12, 12, r, 1e-4, 1e-2, 3);
+    d.model.linear.dp_nratio = 0.3;
+    d.model.linear.dp_sratio = 0.3;
+    World probe = build_world(d);
+    const double dt = probe.timestep();
+    // the lattice starts overlapped: its initial strain energy is released and damped
+    const double input = probe.energy().stored();
+    auto residual = [&](double step) {
+        CustomDef dd = d;
+        dd.timestep = step;
+        World w = build_world(dd);
+        const double e0 = total_energy(w);
+        RunContext ctx;
+        w.run(static_cast<std::uint64_t>(std::lround(3000 * dt / step)), ctx);
+        EXPECT_GT(w.energy().dashpot, 0.1 * input);  // the dashpots did work
+        return std::abs(total_energy(w) - e0);
+    };
+    const double r1 = residual(dt), r2 = residual(0.5 * dt);
+    EXPECT_LT(r1, 1e-3 * input);
+    EXPECT_LT(r2, r1);
+}
+
+TEST(Energy, WallWorkIsBooked) {
+    // A wall pushing a disk: the work the wall does equals the energy the disk ends up with.
+    CustomDef d = disk_pair(0.01, 0.001);
+    d.disks.pop_back();
+    d.model.linear.emod = 1e8;
+    WallDef wall;
+    wall.p0 = {0.0115, -0.05};
+    wall.p1 = {0.0115, 0.05};
+    wall.velocity = {-0.5, 0.0};
+    wall.material.emod = 1e8;
+    d.walls = {wall};
+    auto mismatch = [&](double dt_scale) {
+        CustomDef dd = d;
+        dd.timestep = dt_scale * build_world(d).timestep();
+        World w = build_world(dd);
+        RunContext ctx;
+        w.run(static_cast<std::uint64_t>(3000 / dt_scale), ctx);
+        const EnergyLedger e = w.energy();
+        EXPECT_GT(e.boundary_work, 0.0);
+        return std::abs(e.stored() - e.boundary_work) / e.boundary_work;
+    };
+    const double coarse = mismatch(1.0), fine = mismatch(0.1);
+    EXPECT_LT(fine, 2e-3);
+    EXPECT_LT(fine, coarse);
+}

@@ -1,0 +1,63 @@
+#pragma once
+// Small worlds shared by the engine tests (STYLE §12): a disk pair, a bonded lattice.
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+
+#include "core/scene_custom.h"
+#include "core/world.h"
+
+namespace demcal::test {
+
+inline constexpr double pi = 3.14159265358979323846;
+
+// Two equal disks of radius r on the x axis, `gap` apart (surface to surface).
+inline CustomDef disk_pair(double r, double gap, double density = 2500.0) {
+    CustomDef d;
+    d.model.kind = ContactModelKind::linear;
+    d.model.linear.fric = 0.0;
+    DiskDef a;
+    a.radius = r;
+    a.density = density;
+    DiskDef b = a;
+    b.x = 2.0 * r + gap;
+    d.disks = {a, b};
+    d.steps = 1;
+    return d;
+}
+
+// A triangular lattice of nx * ny equal disks, each overlapping its neighbours by
+// `overlap_fraction` * r, all bonded, with small random velocities (seeded).
+inline CustomDef bonded_lattice(int nx, int ny, double r, double overlap_fraction, double speed,
+                                std::uint64_t seed) {
+    CustomDef d;
+    d.model.kind = ContactModelKind::linearpbond;
+    d.model.linear.dp_nratio = 0.0;
+    d.model.linear.dp_sratio = 0.0;
+    d.model.bond.pb_ten = 1e12;  // strong: nothing breaks, this lattice only vibrates
+    d.model.bond.pb_coh = 1e12;
+    const double pitch = 2.0 * r * (1.0 - overlap_fraction);
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int j = 0; j < ny; ++j) {
+        for (int i = 0; i < nx; ++i) {
+            DiskDef k;
+            k.radius = r;
+            k.x = pitch * (i + 0.5 * (j % 2));
+            k.y = pitch * std::sqrt(3.0) / 2.0 * j;
+            k.vx = speed * u(rng);
+            k.vy = speed * u(rng);
+            k.spin = speed / r * u(rng);
+            d.disks.push_back(k);
+        }
+    }
+    d.bonds = BondMode::touching;
+    d.bond_gap = 0.0;
+    d.steps = 1;
+    return d;
+}
+
+inline double total_energy(const World& w) { return w.energy().balance(); }
+
+}  // namespace demcal::test

@@ -1,0 +1,2 @@
+demcal_add_test(test_demcal_run SOURCES test_demcal_run.cpp LIBS demcal_io)
+add_dependencies(test_demcal_run demcal-run)

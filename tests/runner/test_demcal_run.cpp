@@ -1,0 +1,101 @@
+// demcal-run as a user meets it: exit codes and one readable line per bad input; identical
+// output for identical input (minus wall time).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct Outcome {
+    int exit_code;
+    std::string out;
+    std::string err;
+};
+
+Outcome run(const std::string& job_json, const std::string& extra = "") {
+    const std::string dir = ::testing::TempDir();
+    const std::string in = dir + "/demcal_run_job.json", err = dir + "/demcal_run_err.txt";
+    std::ofstream(in) << job_json;
+    const std::string cmd = std::string(DEMCAL_BINARY_DIR) + "/runner/demcal-run " + extra + " " + in + " 2>" + err;
+    Outcome o{};
+    FILE* p = popen(cmd.c_str(), "r");
+    std::array<char, 4096> buf{};
+    while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) o.out.append(buf.data(), n);
+    const int status = pclose(p);
+    o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream e(err);
+    o.err.assign(std::istreambuf_iterator<char>(e), {});
+    return o;
+}
+
+std::string two_disks(const std::string& disk0_extra = "", const std::string& contact = "") {
+    return R"({"scene": "custom", "params": {"model": "linear", "contact": {"emod": 1e8)" + contact +
+           R"(}, "disks": [{"x": 0, "radius": 0.01)" + disk0_extra +
+           R"(, "vx": 1}, {"x": 0.0205, "radius": 0.01, "vx": -1}], "steps": 300, "record": {"interval": 50}}})";
+}
+
+int lines(const std::string& s) {
+    int n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+
+}  // namespace
+
+TEST(DemcalRun, RunsAndReportsJson) {
+    const Outcome o = run(two_disks());
+    ASSERT_EQ(o.exit_code, 0) << o.err;
+    const auto r = nlohmann::json::parse(o.out);
+    EXPECT_EQ(r["scene"], "custom");
+    EXPECT_EQ(r["steps"], 300);
+    EXPECT_TRUE(r["provenance"].contains("git_revision"));
+    EXPECT_EQ(r["provenance"]["params"]["contact"]["emod"], 1e8);
+}
+
+TEST(DemcalRun, SameInputGivesIdenticalResultApartFromWallTime) {
+    Outcome a = run(two_disks()), b = run(two_disks());
+    auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+    ja["provenance"].erase("wall_time_s");
+    jb["provenance"].erase("wall_time_s");
+    EXPECT_EQ(ja.dump(), jb.dump());
+    // and with two threads: bit-identical too (world.h design note)
+    Outcome c = run(two_disks(), "--threads 2");
+    auto jc = nlohmann::json::parse(c.out);
+    jc["provenance"].erase("wall_time_s");
+    jc["provenance"].erase("threads");
+    ja["provenance"].erase("threads");
+    EXPECT_EQ(ja.dump(), jc.dump());
+}
+
+struct BadInput {
+    const char* name;
+    std::string job;
+    const char* field;  // must appear in the one error line
+};
+
+class DemcalRunBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(DemcalRunBadInput, ExitsTwoWithOneLineNamingTheField) {
+    const Outcome o = run(GetParam().job);
+    EXPECT_EQ(o.exit_code, 2) << o.err;
+    EXPECT_EQ(lines(o.err), 1) << o.err;
+    EXPECT_NE(o.err.find(GetParam().field), std::string::npos) << o.err;
+    EXPECT_TRUE(o.out.empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, DemcalRunBadInput,
+    ::testing::Values(BadInput{"malformed", R"({"scene": "custom", "params": {)", "malformed JSON"},
+                      BadInput{"unknown_key", two_disks(", \"colour\": 3"), "/disks/0/colour"},
+                      BadInput{"negative_radius",
+                               R"({"scene": "custom", "params": {"disks": [{"radius": -1}], "steps": 1}})",
+                               "/disks/0/radius"},
+                      BadInput{"negative_beta", two_disks("", ", \"dp_nratio\": -0.1"), "/contact/dp_nratio"},
+                      BadInput{"nan", two_disks(", \"vy\": NaN"), "malformed JSON"},
+                      BadInput{"zero_mass", two_disks(", \"density\": 0"), "/disks/0/density"},
+                      BadInput{"unknown_scene", R"({"scene": "ucss", "params": {}})", "/scene"}),
+    [](const ::testing::TestParamInfo<BadInput>& p) { return std::string(p.param.name); });
