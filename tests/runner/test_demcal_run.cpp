@@ -8,6 +8,8 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 namespace {
 
 struct Outcome {
@@ -17,8 +19,11 @@ struct Outcome {
 };
 
 Outcome run(const std::string& job_json, const std::string& extra = "") {
-    const std::string dir = ::testing::TempDir();
-    const std::string in = dir + "/demcal_run_job.json", err = dir + "/demcal_run_err.txt";
+    // unique names: ctest runs these tests in parallel processes
+    static int counter = 0;
+    const std::string stem = ::testing::TempDir() + "/demcal_run_" + std::to_string(getpid()) + "_" +
+                             std::to_string(counter++);
+    const std::string in = stem + "_job.json", err = stem + "_err.txt";
     std::ofstream(in) << job_json;
     const std::string cmd = std::string(DEMCAL_BINARY_DIR) + "/runner/demcal-run " + extra + " " + in + " 2>" + err;
     Outcome o{};
@@ -76,6 +81,8 @@ struct BadInput {
     std::string job;
     const char* field;  // must appear in the one error line
 };
+
+void PrintTo(const BadInput& b, std::ostream* os) { *os << b.name; }
 
 class DemcalRunBadInput : public ::testing::TestWithParam<BadInput> {};
 
