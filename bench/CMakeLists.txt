@@ -3,3 +3,6 @@
 add_executable(bench_engine bench_engine.cpp)
 target_include_directories(bench_engine PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(bench_engine PRIVATE demcal_core demcal_warnings)
+add_executable(bench_ucs bench_ucs.cpp)
+target_include_directories(bench_ucs PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bench_ucs PRIVATE demcal_core demcal_warnings)

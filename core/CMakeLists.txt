@@ -8,6 +8,11 @@ add_library(demcal_core STATIC
   probes.cpp
   # scenes
   scene_custom.cpp
+  specimen.cpp
+  genesis_scene.cpp
+  scene_ucs.cpp
+  scene_wave.cpp
+  scene_sweep.cpp
   # analysis (pure functions over numbers and histories)
   paper_formulas.cpp
   attenuation_theory.cpp

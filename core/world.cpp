@@ -12,10 +12,11 @@ namespace demcal {
 namespace {
 // Below this many items a parallel region costs more than it saves (thread wake-up is a few
 // microseconds); the result is bit-identical either way.
-constexpr std::size_t parallel_min = 4096;
+constexpr std::size_t parallel_min = 1024;
 }  // namespace
 
-double TimeFunction::value(double t) const {
+double TimeFunction::value(double time) const {
+    const double t = time - delay;
     switch (kind) {
         case Kind::constant:
             return amplitude;
@@ -72,15 +73,17 @@ void World::refresh() {
     for (auto* v : {&kn_sum_, &ks_sum_, &krot_sum_, &kn_raw_, &ks_raw_, &krot_raw_, &cn_sum_, &cs_sum_, &crot_sum_})
         v->assign(n, 0.0);
     rebuild();
-    if (steps_ == 0) {
-        // Forces of the initial configuration (overlaps present at t = 0), so that the first
-        // integration and the initial energy ledger see them.
-        at_rest_ = true;
-        contact_forces(1);
-        boundary_forces();
-        at_rest_ = false;
-        bonds_broke_ = false;
-    }
+    if (steps_ == 0) evaluate_at_rest();
+}
+
+void World::evaluate_at_rest() {
+    // Forces of the initial configuration (overlaps present at t = 0), so that the first
+    // integration and the initial energy ledger see them.
+    at_rest_ = true;
+    contact_forces(1);
+    boundary_forces();
+    at_rest_ = false;
+    bonds_broke_ = false;
 }
 
 void World::clear_contacts() {
@@ -89,6 +92,12 @@ void World::clear_contacts() {
     contacts_.clear();
     wall_contacts_.clear();
     need_rebuild_ = true;
+}
+
+void World::restore_contacts(const PairList& contacts) {
+    contacts_ = contacts;
+    rebuild();
+    if (steps_ == 0) evaluate_at_rest();
 }
 
 void World::accumulate_retired(const ContactState& st) {

@@ -40,6 +40,7 @@ struct TimeFunction {
     double amplitude = 0.0;   // value (or peak) in the driver's unit
     double frequency = 0.0;   // [Hz] for the pulse: v = A/2 (1 - cos 2 pi f t), 0 <= t <= 1/f
     double ramp_time = 0.0;   // [s] for ramp: linear from 0 to A over ramp_time, then A
+    double delay = 0.0;       // [s] the function starts at t = delay (zero before, for ramps and pulses)
     double value(double t) const;
 };
 
@@ -167,6 +168,9 @@ public:
     Vec2 separation(std::uint32_t i, std::uint32_t j) const;
     // Drops all contact state and bonds (e.g. after genesis resizes everything).
     void clear_contacts();
+    // Replaces the ball-ball contact list (keys sorted ascending, configs and states as saved
+    // from contacts()) and rebuilds around it: restores a saved specimen exactly.
+    void restore_contacts(const PairList& contacts);
 
 private:
     // stages
@@ -178,6 +182,7 @@ private:
     void measure(const RunContext& ctx);
 
     void rebuild();
+    void evaluate_at_rest();
     void build_gather_table();
     void compute_timestep();
     void wrap_periodic(std::uint32_t i);

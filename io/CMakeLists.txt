@@ -2,11 +2,14 @@
 # knows both the core and JSON; the runner and the server build on it.
 add_library(demcal_io STATIC
   custom_json.cpp
+  genesis_json.cpp
+  ucs_json.cpp
   job.cpp
   json_reader.cpp
   model_json.cpp
   provenance.cpp
   scene_registry.cpp
+  wave_json.cpp
 )
 target_include_directories(demcal_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(demcal_io PUBLIC demcal_core nlohmann_json::nlohmann_json PRIVATE demcal_warnings)

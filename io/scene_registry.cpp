@@ -5,6 +5,13 @@
 
 #include "core/error.h"
 #include "io/custom_json.h"
+#include "io/genesis_json.h"
+#include "io/ucs_json.h"
+#include "io/wave_json.h"
+
+#include <exception>
+#include <mutex>
+#include <thread>
 
 namespace demcal::io {
 
@@ -35,6 +42,48 @@ json run_custom_json(const json& p, const RunContext& ctx) {
     return custom_result_to_json(run_custom(custom_def_from_json(p), ctx));
 }
 
+// Rough size of a wave run (particles x steps) from its definition, without building it.
+double wave_cost(const WaveDef& d) {
+    const double r_mean = 0.25 * (d.d_min + d.d_max);
+    const double particles = d.geometry == WaveGeometry::chain
+                                 ? d.length / d.d_max
+                                 : (1.0 - d.porosity) * d.width * d.length / (3.14159 * r_mean * r_mean);
+    // dt ~ 0.8 sqrt(m / (6 k_total)) (1 / (sqrt(1+b^2)+b)); C ~ sqrt(E*/rho)
+    const double m = d.density * 3.14159 * r_mean * r_mean, k = 2.0 * d.model.linear.emod;
+    const double b = std::max(d.model.linear.dp_nratio, d.model.linear.dp_sratio);
+    const double dt = 0.8 * std::sqrt(m / (6.0 * k)) / (std::sqrt(1.0 + b * b) + b) * 0.6;
+    const double c = std::sqrt(d.model.linear.emod / d.density);
+    const double duration = d.duration > 0.0 ? d.duration : 1.0 / d.frequency + 1.3 * d.length / c;
+    const double settle = d.confining_stress > 0.0 && d.geometry != WaveGeometry::chain ? 6.0 * d.length / c : 0.0;
+    return particles * (duration + settle) / dt;
+}
+
+json resolve_wave(const json& p) {
+    WaveOutput out;
+    const WaveDef d = wave_def_from_json(p, &out);
+    return wave_def_to_json(d, out);
+}
+double cost_wave(const json& p) { return wave_cost(wave_def_from_json(p)); }
+json run_wave_json(const json& p, const RunContext& ctx) {
+    WaveOutput out;
+    const WaveDef d = wave_def_from_json(p, &out);
+    return wave_result_to_json(run_wave(d, ctx), out);
+}
+json resolve_sweep(const json& p) { return sweep_def_to_json(sweep_def_from_json(p)); }
+double cost_sweep(const json& p) {
+    const SweepDef d = sweep_def_from_json(p);
+    double total = 0.0;
+    for (double b : sweep_values(d)) total += wave_cost(sweep_point(d, b, std::nullopt));
+    return total;
+}
+json resolve_calibrate(const json& p) { return calibrate_def_to_json(calibrate_def_from_json(p)); }
+double cost_calibrate(const json& p) {
+    const CalibrateDef d = calibrate_def_from_json(p);
+    WaveDef w = d.wave;
+    w.model.linear.dp_nratio = d.beta_max;  // the most expensive run it may ask for
+    return d.max_runs * wave_cost(w);
+}
+
 const std::vector<SceneEntry>& table() {
     static const std::vector<SceneEntry> t = {
         {{"custom", "Custom DEM run",
@@ -42,6 +91,37 @@ const std::vector<SceneEntry>& table() {
           "explicitly; the engine's verification scene.",
           false},
          resolve_custom, cost_custom, run_custom_json, nullptr},
+        // -- genesis and ucs rows (io/genesis_json.h, io/ucs_json.h) --
+        {{"genesis", "Bonded specimen genesis",
+          "P&C 2004 genesis of a bonded disk specimen (uniform diameters, target porosity, isotropic "
+          "stress by radius scaling, floater elimination, bonds, vessel removal): particle count, "
+          "porosity, coordination, bonds, floaters, locked-in stress. Cached by parameters and seed.",
+          false},
+         resolve_genesis, cost_genesis, run_genesis_json, nullptr},
+        {{"ucs", "Uniaxial compression test",
+          "The paper's UCS test: frictionless 100 GPa platens at 0.05 1/s on a generated specimen; "
+          "UCS, Young's modulus, Poisson's ratio, peak strain, cracks, the stress-strain-lateral curve "
+          "and a quasi-static check.",
+          false},
+         resolve_ucs, cost_ucs, run_ucs_json, nullptr},
+        // -- wave, sweep and calibrate rows (io/wave_json.h) --
+        {{"wave", "Elastic P-wave test",
+          "A 1 - cos velocity pulse through a bonded model (chain, periodic strip or the paper's "
+          "block) with a viscous far boundary: gauge histories, wave speed, energy attenuation "
+          "(Eq. 3.5 and Eq. 2.12), the paper's and a Kelvin-Voigt theory, resolution diagnostics.",
+          false},
+         resolve_wave, cost_wave, run_wave_json, nullptr},
+        {{"sweep", "dp_nratio sweep",
+          "Runs the wave test over a list of dp_nratio values (the paper: 0, 0.01 ... 0.99) on one "
+          "specimen: eta(beta_n), the paper's theory curves and their consistency.",
+          true},
+         resolve_sweep, cost_sweep, nullptr, plan_sweep},
+        {{"calibrate", "dp_nratio calibration",
+          "Finds the dp_nratio whose simulated attenuation matches a target: beta_n = 0 for eta_0, "
+          "first guesses from the paper's Eq. 3.6 inverse and a Kelvin-Voigt estimator, then a "
+          "bracketing root finder on simulated eta.",
+          true},
+         resolve_calibrate, cost_calibrate, nullptr, plan_calibrate},
     };
     return t;
 }
@@ -97,16 +177,54 @@ Plan plan(std::string_view scene, const json& params, const std::vector<json>& c
 json run_scene(std::string_view scene, const json& params, const RunContext& ctx) {
     const SceneEntry& e = entry(scene);
     if (e.run) return e.run(params, ctx);
-    // Composite: drive plan() in-process, children one after another. (Children of a sweep are
-    // independent; the wave scene itself uses ctx.threads for its force loop.)
+    // Composite: drive plan() in-process. The children of one plan step are independent: they
+    // run on ctx.threads worker threads of one OpenMP thread each (the io layer, not the core,
+    // owns these threads), results kept in plan order.
     std::vector<json> done;
     for (;;) {
         Plan p = e.plan(params, done);
         if (p.result) return *p.result;
         if (p.next.empty()) throw RunError(std::string(scene) + ": plan returned neither work nor a result");
-        for (const json& child : p.next) {
-            if (ctx.cancelled()) throw Cancelled();
-            done.push_back(run_leaf(child.at("scene").get<std::string>(), child.at("params"), ctx));
+        const std::size_t n = p.next.size();
+        std::vector<json> results(n);
+        std::vector<std::exception_ptr> errors(n);
+        std::size_t next_index = 0, finished = 0;
+        std::mutex mutex;
+        RunContext child_ctx = ctx;
+        child_ctx.threads = 1;
+        child_ctx.progress = nullptr;
+        auto worker = [&] {
+            for (;;) {
+                std::size_t k;
+                {
+                    std::lock_guard lock(mutex);
+                    if (next_index == n) return;
+                    k = next_index++;
+                }
+                try {
+                    if (ctx.cancelled()) throw Cancelled();
+                    results[k] = run_leaf(p.next[k].at("scene").get<std::string>(), p.next[k].at("params"), child_ctx);
+                } catch (...) {
+                    errors[k] = std::current_exception();
+                }
+                std::lock_guard lock(mutex);
+                ++finished;
+                ctx.report(static_cast<double>(done.size() + finished) /
+                               static_cast<double>(done.size() + n),
+                           std::string(scene) + ": " + std::to_string(done.size() + finished) + " runs done");
+            }
+        };
+        const std::size_t workers = std::min<std::size_t>(n, static_cast<std::size_t>(std::max(1, ctx.threads)));
+        if (workers <= 1) {
+            worker();
+        } else {
+            std::vector<std::thread> pool;
+            for (std::size_t t = 0; t < workers; ++t) pool.emplace_back(worker);
+            for (auto& t : pool) t.join();
+        }
+        for (std::size_t k = 0; k < n; ++k) {
+            if (errors[k]) std::rethrow_exception(errors[k]);
+            done.push_back(std::move(results[k]));
         }
     }
 }

@@ -5,6 +5,8 @@ demcal_add_test(test_core_engine SOURCES
   test_energy.cpp
   test_stability.cpp
   test_determinism.cpp
+  test_wave_chain.cpp
+  test_sweep_calibrate.cpp
   LIBS demcal_core)
 demcal_add_test(test_core_analysis SOURCES
   test_paper_formulas.cpp
@@ -13,3 +15,6 @@ demcal_add_test(test_core_analysis SOURCES
   test_root_finding.cpp
   LIBS demcal_core)
 demcal_add_test(test_core_slow SOURCES test_energy_slow.cpp LIBS demcal_core LABELS slow)
+demcal_add_test(test_core_genesis SOURCES test_genesis.cpp LIBS demcal_core demcal_io)
+add_dependencies(test_core_genesis demcal-run)
+demcal_add_test(test_core_ucs SOURCES test_ucs.cpp LIBS demcal_core demcal_io LABELS slow)

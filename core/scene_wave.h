@@ -1,0 +1,146 @@
+#pragma once
+// Scene `wave`: the paper's elastic P-wave test (physics.md §5, SPEC §4.3).
+//
+// A bonded model, local damping 0 and no density scaling (both rejected), a 1 - cos velocity
+// pulse v(t) = V0/2 (1 - cos 2 pi f t), 0 <= t <= 1/f, entering at the source end, a Lysmer
+// viscous boundary F = -xi rho C v 2r (normal) and -eta rho C_s v 2r (shear) at the far end, and
+// gauges L1..Ln along the propagation line and S1..Sm across it.
+//
+// Geometry, chosen by what the scene requires:
+//   chain  a 1D row of bonded disks — verification against the exact chain dispersion (§5.4);
+//   strip  a long strip with periodic sides — the same plane wave as the block at a fraction of
+//          the disks (the default of `standard`);
+//   block  the paper's 8 m x 6 m block with free sides (`paper`).
+// Internally the wave travels along +y (the engine is periodic in x); results speak of the
+// propagation direction ("longitudinal", positions measured from the source), not of axes.
+//
+// Why a strip: at 100 Hz the wavelength (~50 m) is many times the model, a plane wave needs no
+// lateral extent beyond a statistically representative width, and periodic sides remove the
+// free-surface reflections of the block. The block stays available to reproduce the paper.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/contact_model.h"
+#include "core/paper_formulas.h"
+#include "core/run_context.h"
+
+namespace demcal {
+
+enum class Fidelity { fast, standard, paper };
+enum class WaveGeometry { chain, strip, block };
+enum class WaveSource { velocity, stress };
+
+struct WaveDef {
+    Fidelity fidelity = Fidelity::standard;
+    WaveGeometry geometry = WaveGeometry::strip;
+    double length = 8.0;               // [m] along the propagation direction
+    double width = 0.5;                // [m] across it (strip, block); a chain is one disk wide
+    double d_min = 0.03;               // [m] smallest disk diameter of the wave model
+    double d_max = 0.05;               // [m] largest (the chain uses equal disks of d_max)
+    double porosity = 0.16;            // [-] genesis target (strip, block)
+    double density = 2500.0;           // [kg/m^3] grain density unless density_is_bulk
+    bool density_is_bulk = false;
+    double confining_stress = 0.1e6;   // [Pa] genesis stress, and a static traction held on the
+                                       // source and far ends during the wave (0 = none)
+    ContactModelDef model;             // the paper's Table 3.1, with dp_nratio / dp_sratio
+    double frequency = 100.0;          // [Hz] pulse frequency f (duration 1/f)
+    double amplitude = 0.01;           // [m/s] peak particle velocity V0
+    WaveSource source = WaveSource::velocity;
+    double boundary_xi = 1.0;          // [-] normal correction of the viscous boundary (Eq. 3.2)
+    double boundary_eta = 1.0;         // [-] shear correction
+    std::optional<double> boundary_cp; // [m/s] C_p for the boundary; default: measured in the model
+    std::optional<double> boundary_cs; // [m/s] C_s; default C_p / sqrt(3)
+    std::vector<double> gauges;        // [m] L-gauge distances from the source; default 1..7 m
+                                       // scaled to the length (the paper's L1..L7)
+    int transverse_gauges = 6;         // S1..Sn across the propagation line at mid-length
+    double gauge_radius = 0.0;         // [m] 0 = 1.5 d_max (a chain gauge is one disk)
+    double duration = 0.0;             // [s] 0 = automatic (pulse + 1.5 transits)
+    double sample_interval = 0.0;      // [s] 0 = automatic (resolves the arrival-time differences)
+    double timestep_safety = 0.8;      // [-]
+    std::optional<double> timestep;    // [s] override
+    double local_damping = 0.0;        // [-] must be 0 in a wave run (paper §2.1)
+    bool density_scaling = false;      // must be false: it changes wave speeds and c = 2b sqrt(mk)
+    int settle_steps = 0;              // [steps] 0 = automatic when confining_stress > 0
+    PaperInputs paper;                 // bare inputs of the paper-compatible Eq. 2.13
+    double paper_eta0 = 0.042;         // [-] eta_0 of Eq. 3.6 when no beta_n = 0 run is at hand
+    std::uint64_t seed = 1;
+};
+
+// Applies a fidelity preset (geometry, size, particle size); the JSON layer applies it first and
+// the user's explicit keys after it.
+WaveDef wave_preset(Fidelity f);
+
+struct GaugeHistory {
+    std::string name;                  // "L1".., "S1"..
+    double position = 0.0;             // [m] along the propagation direction from the source
+    double offset = 0.0;               // [m] across it, from the centre line
+    std::size_t disks = 0;             // disks averaged
+    std::vector<double> v_long;        // [m/s] velocity along the propagation direction
+    std::vector<double> v_trans;       // [m/s] across it
+    std::optional<double> arrival_s;   // [s] first arrival (10 % of the peak)
+    double peak_m_s = 0.0;             // [m/s]
+};
+
+struct WaveTheory {
+    double paper_eq_2_13 = 0.0;        // [-] paper-compatible (bare numbers; a rate in SI)
+    double paper_eq_3_6 = 0.0;         // [-] with eta0 = paper_eta0
+    double kv_tau_s = 0.0;             // [s] Kelvin-Voigt retardation time, energy-weighted
+    double kv_alpha_per_m = 0.0;       // [1/m] at the pulse's RMS frequency
+    double kv_eta_energy = 0.0;        // [-] spectrum-weighted prediction over the mean spacing
+    double kv_q = 0.0;                 // [-] at the RMS frequency
+    std::optional<double> chain_eta_energy;  // [-] exact chain dispersion (chain geometry only)
+    // Per adjacent L pair, from the source spectrum carried to each gauge's distance:
+    // 1 - I(x_k+1) / I(x_k), I(x) = int |V(w)|^2 exp(-2 alpha(w) x) dw.
+    std::vector<double> kv_eta_energy_pairs;
+    std::vector<double> chain_eta_energy_pairs;  // chain geometry only
+    double beta_chain = 0.0;           // [-] dashpot ratio relative to the particle mass
+    double normal_energy_share = 1.0;  // [-] share of the wave's contact strain energy in normal springs
+    double kv_tau_n_per_beta_s = 0.0;  // [s] normal retardation time per unit dp_nratio
+};
+
+struct WaveDiagnostics {
+    double particles_per_wavelength = 0.0;  // [-] shortest wavelength of interest / mean diameter
+    double wavelength_over_length = 0.0;    // [-] dominant wavelength / model length
+    double cutoff_frequency_hz = 0.0;       // [Hz] lattice cut-off omega_0 / pi
+    double overdamped_beta_n = 0.0;         // [-] dp_nratio above which short waves are overdamped
+    double reflected_energy_fraction = 0.0; // [-] energy left in the model after the pulse
+    double impedance_mismatch_energy = 0.0; // [-] ((Cb - Cp)/(Cb + Cp))^2
+    double contacts_opened_fraction = 0.0;  // [-] touching contacts that opened during the wave
+    double energy_input_j = 0.0;            // [J] work done by the source
+    double energy_dashpot_j = 0.0;          // [J] dissipated by the contact dashpots
+    double energy_absorbed_j = 0.0;         // [J] taken by the viscous boundary
+    double energy_ledger_residual = 0.0;    // [-] |balance - initial| / input
+    double ambient_velocity_m_s = 0.0;      // [m/s] largest gauge velocity when the pulse started
+};
+
+struct WaveResult {
+    double dp_nratio = 0.0;            // [-] as run
+    double dp_sratio = 0.0;            // [-]
+    std::size_t particles = 0;
+    double bulk_density = 0.0;         // [kg/m^3]
+    double timestep_s = 0.0;
+    std::uint64_t steps = 0;
+    double sample_interval_s = 0.0;
+    double boundary_cp_m_s = 0.0;      // [m/s] C used by the viscous boundary
+    std::optional<double> cp_m_s;      // [m/s] measured from the L-gauge arrivals
+    std::vector<double> eta_peak_pairs;    // [-] Eq. 3.5 per adjacent L pair
+    std::vector<double> eta_energy_pairs;  // [-] Eq. 2.12 per adjacent L pair
+    double eta_peak_mean = 0.0;
+    double eta_energy_mean = 0.0;
+    double mean_spacing_m = 0.0;
+    double alpha_per_m = 0.0;          // [1/m] from eta_energy_mean
+    double q = 0.0;                    // [-] at the RMS frequency
+    WaveTheory theory;
+    WaveDiagnostics diagnostics;
+    std::vector<GaugeHistory> gauges;
+    std::vector<std::string> warnings;
+};
+
+// Throws InputError naming the field.
+void validate(const WaveDef& def);
+WaveResult run_wave(const WaveDef& def, const RunContext& ctx);
+
+}  // namespace demcal

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# deploy/demo.sh <build_dir>: the paper's workflow end to end, through the CLI, against a
+# demcal-server started here on a free loopback port with its database under ./var/:
+#   genesis (a bonded specimen) -> ucs (UCS, E, nu) -> sweep over dp_nratio (the eta(beta_n)
+#   table) -> calibrate dp_nratio to a target eta.
+# Everything runs at fast fidelity (minutes on 2 cores). The server is stopped on exit.
+set -euo pipefail
+
+build=${1:?usage: deploy/demo.sh <build_dir>}
+build=$(cd "$build" && pwd)
+server_bin="$build/server/demcal-server"
+cli="$build/client/demcal"
+for b in "$server_bin" "$cli" "$build/runner/demcal-run"; do
+  [ -x "$b" ] || { echo "demo: $b not built (run: make build)" >&2; exit 2; }
+done
+
+mkdir -p var
+rm -f var/demo.port
+"$server_bin" --port 0 --port-file var/demo.port --db var/demo.db \
+  --runner "$build/runner/demcal-run" >var/demo-server.log 2>&1 &
+server_pid=$!
+cleanup() {
+  kill "$server_pid" 2>/dev/null || true
+  wait "$server_pid" 2>/dev/null || true
+}
+trap cleanup EXIT
+
+for _ in $(seq 1 100); do
+  [ -s var/demo.port ] && break
+  kill -0 "$server_pid" 2>/dev/null || { echo "demo: the server did not start; see var/demo-server.log" >&2; exit 1; }
+  sleep 0.1
+done
+port=$(cat var/demo.port)
+export DEMCAL_SERVER="http://127.0.0.1:$port"
+until curl -fsS "$DEMCAL_SERVER/healthz" >/dev/null 2>&1; do sleep 0.1; done
+echo "demo: demcal-server on $DEMCAL_SERVER (log: var/demo-server.log, db: var/demo.db)"
+
+# Submits a job, follows it (progress on stderr), and prints its id on stdout.
+run() {
+  local id
+  id=$("$cli" submit "$@")
+  "$cli" wait "$id" >&2
+  echo "$id"
+}
+
+echo
+echo "== 1. genesis: a bonded specimen"
+genesis=$(run genesis --set fidelity=fast)
+"$cli" result "$genesis" --get summary 2>/dev/null || "$cli" result "$genesis" | head -40
+
+echo
+echo "== 2. ucs: uniaxial compression (UCS, E, nu; the paper: 68.6 MPa, 67.8 GPa, 0.25)"
+ucs=$(run ucs --set fidelity=fast)
+for key in ucs_pa youngs_pa poisson; do
+  printf '%-10s %s\n' "$key" "$("$cli" result "$ucs" --get "$key" 2>/dev/null || echo '?')"
+done
+
+echo
+echo "== 3. sweep: eta(beta_n) at fast fidelity"
+sweep=$(run sweep --set fidelity=fast)
+"$cli" result "$sweep" --get rows --table
+
+echo
+echo "== 4. calibrate: dp_nratio for a target eta"
+cal=$(run calibrate --set fidelity=fast --set eta_target=0.06)
+for key in status beta_n eta_target eta_achieved iterations; do
+  printf '%-13s %s\n' "$key" "$("$cli" result "$cal" --get "$key" 2>/dev/null || echo '?')"
+done
+
+echo
+echo "demo: done (jobs: $("$cli" jobs --limit 1000 | wc -l) in var/demo.db)"

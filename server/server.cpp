@@ -1,0 +1,130 @@
+#include "server/server.h"
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/thread_pool.hpp>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "server/job_store.h"
+#include "server/listener.h"
+#include "server/openapi_doc.h"
+#include "server/router.h"
+#include "server/worker_pool.h"
+
+namespace demcal::server {
+
+namespace fs = std::filesystem;
+namespace net = boost::asio;
+
+std::string default_runner_path() {
+    std::error_code ec;
+    const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+    if (ec) return "demcal-run";
+    const fs::path dir = self.parent_path();
+    for (const fs::path& p : {dir / "demcal-run", dir.parent_path() / "runner" / "demcal-run"})
+        if (fs::exists(p, ec)) return p.string();
+    return (dir.parent_path() / "runner" / "demcal-run").string();
+}
+
+int run_server(ServerOptions opt) {
+    std::signal(SIGPIPE, SIG_IGN);
+    if (opt.workers <= 0) opt.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    if (opt.runner.empty()) opt.runner = default_runner_path();
+    const fs::path db_path = fs::absolute(opt.db);
+    if (db_path.has_parent_path()) fs::create_directories(db_path.parent_path());
+    if (opt.data_dir.empty()) opt.data_dir = (db_path.parent_path() / "data").string();
+
+    JobStore store(db_path.string());
+    const std::string integrity = store.integrity_check();
+    if (integrity != "ok") spdlog::error("database integrity check: {}", integrity);
+    const int requeued = store.recover_after_restart(opt.max_attempts);
+    if (requeued > 0) spdlog::warn("{} job(s) were running when the server stopped; requeued", requeued);
+    {
+        // Job and result files of runs that died with the previous process.
+        std::error_code ec;
+        for (const auto& e : fs::directory_iterator(fs::path(opt.data_dir) / "jobs", ec)) fs::remove(e.path(), ec);
+    }
+
+    WorkerPoolConfig wc;
+    wc.runner = opt.runner;
+    wc.data_dir = opt.data_dir;
+    wc.workers = opt.workers;
+    wc.threads_per_run =
+        std::max(1, static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) / opt.workers);
+    wc.kill_grace = opt.kill_grace;
+    wc.owner = "local:" + std::to_string(::getpid());
+    WorkerPool pool(wc, store);
+
+    RouterConfig rc;
+    rc.token = opt.token;
+    rc.max_body = opt.max_body;
+    rc.max_cost = opt.max_cost;
+    rc.openapi_yaml = std::string(openapi_document());
+    Router router(rc, store, pool);
+
+    net::thread_pool handlers(static_cast<std::size_t>(std::max(1, opt.handler_threads)));
+    // Declared before the io_context: sessions destroyed with it still touch the context.
+    HttpContext http{router, handlers, {}};
+    http.limits.max_body = opt.max_body;
+    http.limits.header_timeout = opt.header_timeout;
+    net::io_context ioc(opt.io_threads);
+
+    const auto endpoint = net::ip::tcp::endpoint(net::ip::make_address(opt.bind), opt.port);
+    auto listener = std::make_shared<Listener>(ioc, endpoint, http);
+    listener->run();
+    spdlog::info("demcal-server listening on http://{}:{} (db {}, {} worker(s), runner {}{})", opt.bind,
+                 listener->port(), db_path.string(), opt.workers, opt.runner, opt.token.empty() ? "" : ", token auth");
+    if (!opt.port_file.empty()) {
+        const std::string tmp = opt.port_file + ".tmp";
+        std::ofstream(tmp) << listener->port() << '\n';
+        fs::rename(tmp, opt.port_file);
+    }
+
+    pool.start();
+
+    std::thread stopper;
+    net::signal_set signals(ioc, SIGINT, SIGTERM);
+    signals.async_wait([&](const boost::system::error_code& ec, int sig) {
+        if (ec) return;
+        spdlog::info("signal {}: shutting down", sig);
+        http.draining = true;
+        listener->stop();
+        // Blocking steps run off the I/O threads so in-flight responses can still be written.
+        stopper = std::thread([&] {
+            pool.stop();
+            const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+            while (http.in_flight.load() > 0 && std::chrono::steady_clock::now() < deadline)
+                std::this_thread::sleep_for(std::chrono::milliseconds(20));
+            ioc.stop();
+        });
+    });
+
+    auto run_io = [&] {
+        for (;;) {
+            try {
+                ioc.run();
+                return;
+            } catch (const std::exception& e) {
+                spdlog::error("I/O thread: {}", e.what());
+            }
+        }
+    };
+    std::vector<std::thread> io;
+    for (int i = 1; i < opt.io_threads; ++i) io.emplace_back(run_io);
+    run_io();
+    for (auto& t : io) t.join();
+    if (stopper.joinable()) stopper.join();
+    handlers.join();
+    pool.stop();
+    store.checkpoint();
+    spdlog::info("demcal-server stopped");
+    return 0;
+}
+
+}  // namespace demcal::server

@@ -1,0 +1,78 @@
+#pragma once
+// WorkerPool: K threads, each running at most one demcal-run child process at a time.
+//
+// A worker claims the next accepted job (JobStore::claim_next). A composite parent is handed to
+// the Scheduler (plan, queue children) and the worker moves on: parents never hold a slot. A leaf
+// job is written to <data>/jobs/<id>.json, run as `demcal-run <file> --progress --threads T
+// --cache-dir <data>/cache` with stdout to <data>/jobs/<id>.out, and its stderr parsed for
+// {"progress": f, "message": m} lines (written to the DB at most twice a second). The outcome:
+//   exit 0 + valid JSON on stdout -> successful (result stored in the DB);
+//   exit 2 / exit 1 / a signal    -> failed with the runner's "invalid input: ..." or
+//                                    "run failed: ..." line, or the signal's name (a crash, abort
+//                                    or OOM kill fails only that job: the server keeps serving);
+//   dismissed while running       -> SIGTERM to the process group, SIGKILL after kill_grace;
+//   server shutting down          -> the same signals, then the job is requeued for the next start.
+// Cancellation is pushed (cancel() signals the child at once) and also pulled (each worker
+// re-reads its job's status every 300 ms), so a dismiss racing the spawn is never lost.
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "server/job_control.h"
+#include "server/job_store.h"
+#include "server/scheduler.h"
+
+namespace demcal::server {
+
+class ChildProcess;
+
+struct WorkerPoolConfig {
+    std::string runner;     // path to demcal-run
+    std::string data_dir;   // job files, result files, specimen cache
+    int workers = 1;
+    int threads_per_run = 1;  // --threads for each demcal-run
+    std::chrono::milliseconds kill_grace{1000};  // SIGTERM -> SIGKILL
+    std::string owner = "local";  // lease owner prefix stored with claimed jobs
+};
+
+class WorkerPool final : public JobControl {
+public:
+    WorkerPool(WorkerPoolConfig config, JobStore& store);
+    ~WorkerPool() override;
+
+    // Resumes composites left running, then starts the worker threads.
+    void start();
+    // Stops claiming, signals running children and requeues their jobs; joins the threads.
+    void stop();
+
+    void notify_work() override;
+    void cancel(const std::vector<std::string>& job_ids) override;
+
+    int busy_workers();
+
+private:
+    struct Slot {
+        std::string job_id;
+        ChildProcess* child = nullptr;
+        bool cancel = false;
+    };
+    void loop(int index);
+    void run_leaf(const ClaimedJob& job, int index);
+
+    WorkerPoolConfig config_;
+    JobStore& store_;
+    Scheduler scheduler_;
+    std::mutex mutex_;
+    std::condition_variable cv_;
+    std::uint64_t work_seq_ = 0;
+    bool stopping_ = false;
+    std::vector<Slot> slots_;
+    std::vector<std::thread> threads_;
+};
+
+}  // namespace demcal::server

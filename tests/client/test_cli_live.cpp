@@ -1,0 +1,122 @@
+// The demcal CLI against a live demcal-server (fake runner): exit codes and --json output.
+
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "client/cli.h"
+#include "tests/server/server_process.h"
+
+using namespace demcal::client;
+using demcal::test::ServerProcess;
+using demcal::test::TempDir;
+using nlohmann::json;
+
+namespace {
+
+struct Run {
+    int code;
+    std::string out;
+    std::string err;
+};
+
+Run cli(const std::string& server, std::vector<std::string> args) {
+    std::vector<std::string> all = {"demcal", "--server", server};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<const char*> argv;
+    for (const auto& a : all) argv.push_back(a.c_str());
+    std::ostringstream out, err;
+    const int code = run_cli(static_cast<int>(argv.size()), argv.data(), {out, err, false});
+    return {code, out.str(), err.str()};
+}
+
+struct CliLive : ::testing::Test {
+    TempDir dir;
+    std::unique_ptr<ServerProcess> server;
+    std::string params;
+    void SetUp() override {
+        server = std::make_unique<ServerProcess>(dir.str(), std::vector<std::string>{"--workers", "2"});
+        params = dir.str("params.json");
+        std::ofstream(params) << demcal::test::custom_inputs(2000);
+    }
+};
+
+}  // namespace
+
+TEST_F(CliLive, SubmitWaitResultJson) {
+    auto r = cli(server->url(), {"--json", "submit", "custom", "--params", params, "--set", "steps=3000", "--wait"});
+    ASSERT_EQ(r.code, exit_ok) << r.err;
+    json st = json::parse(r.out);
+    EXPECT_EQ(st["status"], "successful");
+    const std::string id = st["jobID"];
+    auto res = cli(server->url(), {"--json", "result", id});
+    ASSERT_EQ(res.code, exit_ok) << res.err;
+    EXPECT_EQ(json::parse(res.out)["steps"], 3000);  // --set applied over --params
+    auto to_dir = cli(server->url(), {"result", id, "-o", dir.str("out")});
+    EXPECT_EQ(to_dir.code, exit_ok);
+    EXPECT_TRUE(std::filesystem::exists(dir.str("out/" + id + ".json")));
+    auto steps = cli(server->url(), {"result", id, "--get", "steps"});
+    EXPECT_EQ(steps.out, "3000\n");
+    auto missing = cli(server->url(), {"result", id, "--get", "nope.x"});
+    EXPECT_EQ(missing.code, exit_usage);
+    auto status = cli(server->url(), {"status", id});
+    EXPECT_EQ(status.code, exit_ok);
+    EXPECT_NE(status.out.find("successful"), std::string::npos);
+    auto list = cli(server->url(), {"--json", "jobs", "--status", "successful", "--limit", "5"});
+    EXPECT_EQ(list.code, exit_ok);
+    EXPECT_EQ(json::parse(list.out)["jobs"].size(), 1u);
+    auto procs = cli(server->url(), {"processes"});
+    EXPECT_EQ(procs.code, exit_ok);
+    EXPECT_NE(procs.out.find("custom"), std::string::npos);
+}
+
+TEST_F(CliLive, PlainSubmitPrintsIdThenWaitAndCancel) {
+    auto r = cli(server->url(), {"submit", "custom", "--params", params, "--set", "steps=600000"});
+    ASSERT_EQ(r.code, exit_ok) << r.err;
+    const std::string id = r.out.substr(0, r.out.find('\n'));
+    EXPECT_EQ(id.size(), 36u);
+    auto c = cli(server->url(), {"cancel", id});
+    EXPECT_EQ(c.code, exit_ok) << c.err;
+    auto w = cli(server->url(), {"wait", id});
+    EXPECT_EQ(w.code, exit_job_failed);  // dismissed
+    EXPECT_NE(w.out.find("dismissed"), std::string::npos);
+}
+
+TEST_F(CliLive, FailedJobExits1AndRefusalsExit2) {
+    auto f = cli(server->url(), {"submit", "custom", "--params", params, "--set", "steps=1001", "--wait"});
+    EXPECT_EQ(f.code, exit_job_failed);
+    EXPECT_NE(f.out.find("failed"), std::string::npos);
+    const std::string id = f.out.substr(0, 36);
+    auto res = cli(server->url(), {"result", id});
+    EXPECT_EQ(res.code, exit_job_failed);
+    EXPECT_NE(res.err.find("fake failure"), std::string::npos) << res.err;
+    auto invalid = cli(server->url(), {"submit", "custom", "--set", "disks=5"});
+    EXPECT_EQ(invalid.code, exit_usage);
+    EXPECT_NE(invalid.err.find("422"), std::string::npos) << invalid.err;
+    EXPECT_EQ(std::count(invalid.err.begin(), invalid.err.end(), '\n'), 1);
+    auto unknown = cli(server->url(), {"status", "00000000-0000-4000-8000-000000000000"});
+    EXPECT_EQ(unknown.code, exit_usage);
+    auto bad_process = cli(server->url(), {"submit", "nope"});
+    EXPECT_EQ(bad_process.code, exit_usage);
+}
+
+TEST_F(CliLive, BinaryExitCodes) {
+    // The real executable, for the process-level contract (exit status, stdout).
+    const std::string cmd = demcal::test::cli_binary() + " --server " + server->url() + " --json processes";
+    FILE* p = ::popen(cmd.c_str(), "r");
+    ASSERT_TRUE(p);
+    std::string out;
+    std::array<char, 4096> buf{};
+    while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+    const int st = ::pclose(p);
+    EXPECT_EQ(WEXITSTATUS(st), 0);
+    EXPECT_GE(json::parse(out)["processes"].size(), 1u);
+    const int down = std::system((demcal::test::cli_binary() + " --server http://127.0.0.1:1 jobs 2>/dev/null").c_str());
+    EXPECT_EQ(WEXITSTATUS(down), exit_unreachable);
+}

@@ -1,0 +1,194 @@
+// Genesis (core/specimen.h): validation, determinism, the caches, the exact rebuild, the JSON side
+// and demcal-run's exit code. The paper-size checks are in the slow suite (test_ucs.cpp).
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/error.h"
+#include "core/genesis_scene.h"
+#include "core/specimen.h"
+#include "io/genesis_json.h"
+#include "io/job.h"
+
+using namespace demcal;
+
+namespace {
+
+SpecimenDef tiny(std::uint64_t seed = 1) {
+    SpecimenDef d;
+    d.width = 0.012;
+    d.height = 0.012;
+    d.seed = seed;
+    return d;
+}
+
+std::string field_of(const SpecimenDef& d) {
+    try {
+        validate(d);
+    } catch (const InputError& e) {
+        return e.field();
+    }
+    return "";
+}
+
+std::string temp_dir(const std::string& name) {
+    const auto p = std::filesystem::path(::testing::TempDir()) / (name + std::to_string(::getpid()));
+    std::filesystem::remove_all(p);
+    std::filesystem::create_directories(p);
+    return p.string();
+}
+
+}  // namespace
+
+TEST(Genesis, BadParametersNameTheField) {
+    SpecimenDef d;
+    d.d_min = 3e-3;
+    EXPECT_EQ(field_of(d), "/d_min");
+    d = SpecimenDef{};
+    d.porosity = 1.0;
+    EXPECT_EQ(field_of(d), "/porosity");
+    d = SpecimenDef{};
+    d.model.bond.pb_ten = -1.0;
+    EXPECT_EQ(field_of(d), "/pb_ten");
+    d = SpecimenDef{};
+    d.width = 0.001;
+    EXPECT_EQ(field_of(d), "/width");
+    EXPECT_THROW(generate_specimen(d, RunContext{}), InputError);
+}
+
+TEST(Genesis, TinySpecimenIsBondedAndDeterministic) {
+    clear_specimen_cache();
+    const Specimen a = generate_specimen(tiny(7), RunContext{});
+    clear_specimen_cache();
+    const Specimen b = generate_specimen(tiny(7), RunContext{});
+    const Specimen c = generate_specimen(tiny(8), RunContext{});
+    EXPECT_EQ(a.stats.particles, estimate_particle_count(tiny()));
+    EXPECT_GT(a.stats.bonds, a.stats.particles);
+    ASSERT_EQ(a.bodies.size(), b.bodies.size());
+    EXPECT_EQ(a.bodies.x, b.bodies.x);
+    EXPECT_EQ(a.bodies.y, b.bodies.y);
+    EXPECT_EQ(a.bodies.radius, b.bodies.radius);
+    EXPECT_EQ(a.contacts.key, b.contacts.key);
+    EXPECT_NE(a.bodies.x, c.bodies.x);
+}
+
+TEST(Genesis, DensityIsBulkGivesGrainDensity) {
+    SpecimenDef d = tiny(3);
+    d.density_is_bulk = true;
+    const Specimen s = generate_specimen(d, RunContext{});
+    EXPECT_DOUBLE_EQ(s.stats.grain_density, 2500.0 / (1.0 - 0.16));
+}
+
+TEST(Genesis, FileCacheRoundTripsAndSurvivesCorruption) {
+    RunContext ctx;
+    ctx.cache_dir = temp_dir("demcal_specimen_cache");
+    clear_specimen_cache();
+    const Specimen a = generate_specimen(tiny(11), ctx);
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(ctx.cache_dir)) files.push_back(e.path());
+    ASSERT_EQ(files.size(), 1u);
+    EXPECT_EQ(files[0].extension(), ".bin");
+
+    clear_specimen_cache();
+    bool from_file = false;
+    ctx.log = [&](LogLevel, std::string_view m) { from_file |= m.starts_with("genesis: specimen from /"); };
+    const Specimen b = generate_specimen(tiny(11), ctx);
+    EXPECT_TRUE(from_file);
+    EXPECT_EQ(a.bodies.x, b.bodies.x);
+    EXPECT_EQ(a.contacts.key, b.contacts.key);
+    EXPECT_EQ(a.stats.bonds, b.stats.bonds);
+
+    // corrupt one byte in the middle: ignored and regenerated (identical), file rewritten
+    {
+        std::fstream f(files[0], std::ios::in | std::ios::out | std::ios::binary);
+        f.seekp(static_cast<std::streamoff>(std::filesystem::file_size(files[0]) / 2));
+        f.put('\x5a');
+    }
+    clear_specimen_cache();
+    from_file = false;
+    const Specimen c = generate_specimen(tiny(11), ctx);
+    EXPECT_FALSE(from_file);
+    EXPECT_EQ(a.bodies.x, c.bodies.x);
+    clear_specimen_cache();
+    const Specimen d = generate_specimen(tiny(11), ctx);
+    EXPECT_TRUE(from_file);
+    std::filesystem::remove_all(ctx.cache_dir);
+}
+
+TEST(Genesis, WorldFromSpecimenRestoresContactsAndBonds) {
+    const Specimen s = generate_specimen(tiny(5), RunContext{});
+    WorldSettings ws;
+    ws.model = s.def.model;
+    World w = world_from_specimen(s, ws);
+    EXPECT_EQ(w.bodies().x, s.bodies.x);
+    EXPECT_EQ(w.bond_counts().intact, s.stats.bonds);
+    EXPECT_TRUE(w.walls().empty());
+    // a bonded specimen at rest stays put
+    w.run(200, RunContext{});
+    double moved = 0.0;
+    for (std::size_t i = 0; i < s.bodies.size(); ++i)
+        moved = std::max(moved, std::hypot(w.bodies().x[i] - s.bodies.x[i], w.bodies().y[i] - s.bodies.y[i]));
+    EXPECT_LT(moved, 1e-3 * s.bodies.radius[0]);
+    EXPECT_EQ(w.bond_counts().intact, s.stats.bonds);
+}
+
+TEST(Genesis, PeriodicStripHasNoSideWalls) {
+    SpecimenDef d = tiny(2);
+    d.width = 0.03;
+    d.periodic_x = true;
+    const Specimen s = generate_specimen(d, RunContext{});
+    EXPECT_DOUBLE_EQ(s.box_x_min, 0.0);
+    EXPECT_DOUBLE_EQ(s.box_x_max, 0.03);
+    for (double x : s.bodies.x) {
+        EXPECT_GE(x, 0.0);
+        EXPECT_LT(x, 0.03);
+    }
+    EXPECT_GT(s.stats.bonds, s.stats.particles);
+}
+
+TEST(GenesisJson, UnknownKeysAndDefaults) {
+    EXPECT_THROW(io::genesis_def_from_json({{"widht", 0.05}}), InputError);
+    const auto r = io::resolve_genesis(nlohmann::json::object());
+    EXPECT_EQ(r["width"], 0.05);
+    EXPECT_EQ(r["d_max"], 2.49e-3);
+    EXPECT_EQ(r["pb_ten"], 70e6);
+    EXPECT_EQ(r["fric"], 0.4);
+    const auto f = io::resolve_genesis({{"fidelity", "fast"}, {"pb_coh", 1e8}});
+    EXPECT_EQ(f["width"], 0.02);
+    EXPECT_EQ(f["pb_coh"], 1e8);
+    try {
+        io::genesis_def_from_json({{"d_min", 3e-3}});
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.field(), "/d_min");
+    }
+}
+
+TEST(GenesisJson, RunJobGivesSpecimenBlock) {
+    const auto job = io::job_from_json(
+        {{"scene", "genesis"}, {"params", {{"width", 0.012}, {"height", 0.012}, {"seed", 5}}}});
+    const auto r = io::run_job(job, RunContext{});
+    EXPECT_EQ(r["scene"], "genesis");
+    EXPECT_GT(r["specimen"]["particles"].get<int>(), 20);
+    EXPECT_TRUE(r["specimen"].contains("porosity"));
+    EXPECT_TRUE(r["provenance"].contains("params"));
+}
+
+TEST(GenesisJson, DemcalRunExitsTwoOnBadInput) {
+    const std::string dir = temp_dir("demcal_genesis_run");
+    const std::string in = dir + "/job.json", err = dir + "/err.txt";
+    std::ofstream(in) << R"({"scene": "ucs", "params": {"fidelity": "fast", "porosity": 1.2}})";
+    const std::string cmd = std::string(DEMCAL_BINARY_DIR) + "/runner/demcal-run " + in + " >/dev/null 2>" + err;
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 2);
+    std::ifstream e(err);
+    const std::string text((std::istreambuf_iterator<char>(e)), {});
+    EXPECT_NE(text.find("porosity"), std::string::npos) << text;
+    std::filesystem::remove_all(dir);
+}
