@@ -101,8 +101,18 @@ json wait_for(Session& s, const std::string& id, double timeout_s) {
     int last_progress = -100;
     auto last_line = start;
     auto interval = std::chrono::milliseconds(200);
+    int busy = 0;
     while (true) {
-        json st = s.call("GET", "/jobs/" + id);
+        json st;
+        try {
+            st = s.call("GET", "/jobs/" + id);
+            busy = 0;
+        } catch (const HttpFailure& f) {
+            // 503 (the job store was busy, Retry-After): transient while the server is loaded
+            if (f.status != 503 || ++busy > 20) throw;
+            std::this_thread::sleep_for(std::chrono::milliseconds(500));
+            continue;
+        }
         const std::string status = str(st, "status");
         const int progress = st.value("progress", 0);
         const auto now = std::chrono::steady_clock::now();

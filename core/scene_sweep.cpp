@@ -16,6 +16,7 @@ WavePoint wave_point(const WaveDef& def, const WaveResult& r) {
     p.eta_peak = r.eta_peak_mean;
     p.eta_energy = r.eta_energy_mean;
     p.cp_m_s = r.cp_m_s.value_or(0.0);
+    p.boundary_cp_m_s = r.boundary_cp_m_s;
     p.kv_eta_energy = r.theory.kv_eta_energy;
     p.mean_spacing_m = r.mean_spacing_m;
     p.normal_energy_share = r.theory.normal_energy_share;
@@ -163,7 +164,7 @@ CalibratePlan calibrate_step(const CalibrateDef& d, const std::vector<WavePoint>
         case SolverStatus::running: {
             WaveDef w = d.wave;
             w.model.linear.dp_nratio = *solver.next_x();
-            if (!w.boundary_cp && zero.cp_m_s > 0.0) w.boundary_cp = zero.cp_m_s;
+            if (!w.boundary_cp && zero.boundary_cp_m_s > 0.0) w.boundary_cp = zero.boundary_cp_m_s;
             plan.next = w;
             if (best) {
                 r.beta_n = best->dp_nratio;

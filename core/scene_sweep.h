@@ -20,6 +20,7 @@ struct WavePoint {
     double eta_peak = 0.0;             // [-] Eq. 3.5 mean over adjacent gauge pairs
     double eta_energy = 0.0;           // [-] Eq. 2.12 mean
     double cp_m_s = 0.0;               // [m/s] measured (0 if no arrival)
+    double boundary_cp_m_s = 0.0;      // [m/s] C its viscous boundary used (the impedance)
     double kv_eta_energy = 0.0;        // [-] Kelvin-Voigt prediction
     double mean_spacing_m = 0.0;       // [m]
     double normal_energy_share = 1.0;  // [-]

@@ -262,7 +262,9 @@ void validate(const WaveDef& d) {
 
 namespace {
 
-WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx) {
+// probe: run only until just before the first reflection could return to the source, and
+// measure the model's plane-wave impedance there instead of analysing gauges (see run_wave).
+WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx, bool probe) {
     WaveResult res;
     res.dp_nratio = d.model.linear.dp_nratio;
     res.dp_sratio = d.model.linear.dp_sratio;
@@ -288,18 +290,32 @@ WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx) {
     TimeFunction pulse{TimeFunction::Kind::one_minus_cos_pulse, d.amplitude, d.frequency, 0.0, 0.0};
     const Vec2 up{0.0, 1.0};
     const double confining = chain ? 0.0 : d.confining_stress;
-    for (auto i : m.far_end) {
-        const double len = 2.0 * b.radius[i];
-        w.absorbers().push_back({i, up, d.boundary_xi * res.bulk_density * cp_boundary * len,
+    // Eq. 3.1 gives each boundary disk the length 2r. An irregular boundary layer's 2r do not
+    // add up to the model's width, and the layer's total impedance then misses rho C W; a 5 %
+    // miss reflects 2.5 % of the amplitude, which over a 1 m gauge spacing at 100 Hz shows up as
+    // an apparent attenuation of about 1 %, a hundred times the dashpots'. So the lengths are
+    // scaled to add up to the width (exact for a plane wave at normal incidence).
+    const double width = chain ? d.d_max : m.x_max - m.x_min;
+    auto boundary_lengths = [&](const std::vector<std::uint32_t>& layer) {
+        double sum = 0.0;
+        for (auto i : layer) sum += 2.0 * b.radius[i];
+        std::vector<double> len;
+        for (auto i : layer) len.push_back(2.0 * b.radius[i] * width / sum);
+        return len;
+    };
+    const std::vector<double> far_len = boundary_lengths(m.far_end), src_len = boundary_lengths(m.source);
+    for (std::size_t k = 0; k < m.far_end.size(); ++k) {
+        const double len = far_len[k];
+        w.absorbers().push_back({m.far_end[k], up, d.boundary_xi * res.bulk_density * cp_boundary * len,
                                  d.boundary_eta * res.bulk_density * cs_boundary * len});
     }
     if (d.source == WaveSource::velocity) {
         w.velocity_drivers().push_back({m.source, dof_y, pulse});
     } else {
         ForceDriver in{m.source, {}, up, pulse};
-        for (auto i : m.source) {
-            const double len = 2.0 * b.radius[i];
-            w.absorbers().push_back({i, up, res.bulk_density * cp_boundary * len,
+        for (std::size_t k = 0; k < m.source.size(); ++k) {
+            const double len = src_len[k];
+            w.absorbers().push_back({m.source[k], up, res.bulk_density * cp_boundary * len,
                                      res.bulk_density * cs_boundary * len});
             // twice the traction: half of it is taken by the boundary's own dashpot (§5.1)
             in.scale.push_back(2.0 * res.bulk_density * cp_boundary * len);
@@ -307,12 +323,10 @@ WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx) {
         w.force_drivers().push_back(in);
     }
     if (confining > 0.0) {
-        ForceDriver top{m.far_end, {}, up, {TimeFunction::Kind::constant, -confining, 0.0, 0.0, 0.0}};
-        for (auto i : m.far_end) top.scale.push_back(2.0 * b.radius[i]);
+        ForceDriver top{m.far_end, far_len, up, {TimeFunction::Kind::constant, -confining, 0.0, 0.0, 0.0}};
         w.force_drivers().push_back(top);
         if (d.source == WaveSource::stress) {
-            ForceDriver bottom{m.source, {}, up, {TimeFunction::Kind::constant, confining, 0.0, 0.0, 0.0}};
-            for (auto i : m.source) bottom.scale.push_back(2.0 * b.radius[i]);
+            ForceDriver bottom{m.source, src_len, up, {TimeFunction::Kind::constant, confining, 0.0, 0.0, 0.0}};
             w.force_drivers().push_back(bottom);
         }
     }
@@ -371,7 +385,10 @@ WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx) {
 
     // Duration and sampling.
     const double spacing = positions.size() >= 2 ? (positions.back() - positions.front()) / static_cast<double>(positions.size() - 1) : d.length;
-    const double duration = d.duration > 0.0 ? d.duration : 1.0 / d.frequency + 1.5 * transit;
+    // A probe run only needs the 10 % arrival to pass the last gauge.
+    const double t10 = std::asin(std::sqrt(0.1)) / (pi * d.frequency);
+    const double duration = probe ? t10 + 1.3 * transit
+                                  : (d.duration > 0.0 ? d.duration : 1.0 / d.frequency + 1.5 * transit);
     const double sample = d.sample_interval > 0.0 ? d.sample_interval
                                                   : std::min(1.0 / (200.0 * d.frequency), spacing / (40.0 * c_est));
     const auto every = static_cast<std::uint64_t>(std::max(1.0, std::floor(sample / w.timestep())));
@@ -395,11 +412,17 @@ WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx) {
         }
     };
 
-    const double e0 = w.energy().balance();
-    const double w0 = w.energy().boundary_work;
+    const EnergyLedger ledger0 = w.energy();
+    const double e0 = ledger0.balance();
+    const double w0 = ledger0.boundary_work;
     const double t_split = t_start + 0.5 / d.frequency + 0.5 * transit;
     std::pair<double, double> split{1.0, 0.0};
     bool split_taken = false;
+    // Driving a half-space at velocity v takes the stress rho C v: until the first reflection
+    // returns (2 L / C), the velocity source's force over its velocity is the impedance rho C W.
+    double f_src0 = 0.0, fv = 0.0, vv = 0.0;
+    for (auto i : m.source) f_src0 += b.fy[i];
+    const auto z_steps = static_cast<std::uint64_t>(std::min(1.6 * transit, 1.0 / d.frequency) / w.timestep());
     for (std::uint64_t s = 0; s < total; ++s) {
         if ((s & 255u) == 0) {
             if (ctx.cancelled()) throw Cancelled();
@@ -407,6 +430,13 @@ WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx) {
                        "wave step " + std::to_string(s) + " of " + std::to_string(total));
         }
         w.step(ctx);
+        if (d.source == WaveSource::velocity && s < z_steps) {
+            const double v = b.vy[m.source.front()];  // prescribed: the pulse at the half step
+            double f = 0.0;
+            for (auto i : m.source) f += b.fy[i];
+            fv += -(f - f_src0) * v;
+            vv += v * v;
+        }
         if (s % every == 0) {
             for (std::size_t g = 0; g < members.size(); ++g) {
                 const Vec2 v = mean_velocity(w, members[g]);
@@ -427,18 +457,27 @@ WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx) {
     const double ds = res.sample_interval_s;
     std::vector<std::optional<double>> arrivals;
     std::vector<std::vector<double>> l_histories;
+    // Arrival: the first time |v| reaches 10 % of the source amplitude (not of the gauge's own
+    // peak, which a probe run stopped early has not seen yet).
+    auto arrival = [&](const std::vector<double>& v) -> std::optional<double> {
+        const double peak = peak_abs(v);
+        if (!(peak >= 0.1 * d.amplitude)) return std::nullopt;
+        return arrival_time(v, ds, 0.1 * d.amplitude / peak);
+    };
     for (std::size_t g = 0; g < positions.size(); ++g) {
         GaugeHistory& h = res.gauges[g];
-        h.arrival_s = arrival_time(h.v_long, ds, 0.1);
+        h.arrival_s = arrival(h.v_long);
         h.peak_m_s = peak_abs(h.v_long);
         arrivals.push_back(h.arrival_s);
         l_histories.push_back(h.v_long);
     }
     for (std::size_t g = positions.size(); g < res.gauges.size(); ++g) {
-        res.gauges[g].arrival_s = arrival_time(res.gauges[g].v_long, ds, 0.1);
+        res.gauges[g].arrival_s = arrival(res.gauges[g].v_long);
         res.gauges[g].peak_m_s = peak_abs(res.gauges[g].v_long);
     }
     res.cp_m_s = wave_speed_from_arrivals(positions, arrivals);
+    if (vv > 0.0 && fv > 0.0) res.impedance_c_m_s = fv / vv / (width * res.bulk_density);
+    if (probe) return res;
     const auto pairs = station_pair_attenuation(l_histories, ds);
     for (const auto& p : pairs) {
         res.eta_peak_pairs.push_back(p.eta_peak);
@@ -504,9 +543,11 @@ WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx) {
     dg.overdamped_beta_n = beta_n > 0.0 && res.theory.beta_chain > 0.0 ? 0.5 * beta_n / res.theory.beta_chain : 0.0;
     const EnergyLedger e = w.energy();
     dg.energy_input_j = e.boundary_work - w0;
-    dg.energy_dashpot_j = e.dashpot;
-    dg.energy_absorbed_j = e.absorbed;
-    dg.reflected_energy_fraction = dg.energy_input_j > 0.0 ? e.stored() / dg.energy_input_j : 0.0;
+    dg.energy_dashpot_j = e.dashpot - ledger0.dashpot;
+    dg.energy_absorbed_j = e.absorbed - ledger0.absorbed;
+    // what the pulse left behind (the prestressed model's own strain energy subtracted)
+    dg.reflected_energy_fraction =
+        dg.energy_input_j > 0.0 ? (e.stored() - ledger0.stored()) / dg.energy_input_j : 0.0;
     dg.energy_ledger_residual = dg.energy_input_j > 0.0 ? std::abs(e.balance() - e0) / dg.energy_input_j : 0.0;
     const double z = (cp_boundary - c) / (cp_boundary + c);
     dg.impedance_mismatch_energy = z * z;
@@ -554,18 +595,19 @@ WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx) {
 
 WaveResult run_wave(const WaveDef& d, const RunContext& ctx) {
     validate(d);
-    WaveResult first = run_wave_pass(d, ctx);
-    // Without a given C, the viscous boundary starts from an estimate (exact for a chain, the
-    // affine modulus for a packing, which overestimates). If the measured C_p says the boundary
-    // reflects more than 1 % of the energy, run again with the measured value.
-    if (d.boundary_cp || !first.cp_m_s || first.diagnostics.impedance_mismatch_energy <= 0.01) return first;
-    WaveDef again = d;
-    again.boundary_cp = first.cp_m_s;
-    WaveResult second = run_wave_pass(again, ctx);
-    second.warnings.insert(second.warnings.begin(),
-                           "the viscous boundary was rerun with the measured C_p (" + num(*first.cp_m_s) +
-                               " m/s instead of the estimate " + num(first.boundary_cp_m_s) + " m/s)");
-    return second;
+    // A chain's long-wave speed d sqrt(k/m) is exact, so it needs no probe.
+    if (d.boundary_cp || d.geometry == WaveGeometry::chain) return run_wave_pass(d, ctx, false);
+    // The viscous boundary needs the model's own wave speed: at 100 Hz in an 8 m model the
+    // wavelength is many model lengths, the boundary's reflection overlaps every gauge, and a 5 %
+    // error in C shows up as about 0.5 % of apparent attenuation per metre, tens of times the
+    // dashpots' share. The affine estimate is 5-30 % off, so a probe run (until the pulse's 10 %
+    // arrival has passed the last gauge, about a quarter of the full run) measures C_p first.
+    const WaveResult p = run_wave_pass(d, ctx, true);
+    WaveDef full = d;
+    if (p.cp_m_s) full.boundary_cp = p.cp_m_s;
+    WaveResult r = run_wave_pass(full, ctx, false);
+    if (!p.cp_m_s) r.warnings.push_back("the probe run saw no arrival: the viscous boundary uses an estimate of C");
+    return r;
 }
 
 }  // namespace demcal

@@ -51,7 +51,8 @@ struct WaveDef {
     WaveSource source = WaveSource::velocity;
     double boundary_xi = 1.0;          // [-] normal correction of the viscous boundary (Eq. 3.2)
     double boundary_eta = 1.0;         // [-] shear correction
-    std::optional<double> boundary_cp; // [m/s] C_p for the boundary; default: measured in the model
+    std::optional<double> boundary_cp; // [m/s] C_p for the boundary; default: C_p from the
+                                       // arrivals of a short probe run
     std::optional<double> boundary_cs; // [m/s] C_s; default C_p / sqrt(3)
     std::vector<double> gauges;        // [m] L-gauge distances from the source; default 1..7 m
                                        // scaled to the length (the paper's L1..L7)
@@ -125,6 +126,8 @@ struct WaveResult {
     std::uint64_t steps = 0;
     double sample_interval_s = 0.0;
     double boundary_cp_m_s = 0.0;      // [m/s] C used by the viscous boundary
+    std::optional<double> impedance_c_m_s;  // [m/s] source force / (velocity rho W) before the first
+                                            // reflection returns: the impedance near the source
     std::optional<double> cp_m_s;      // [m/s] measured from the L-gauge arrivals
     std::vector<double> eta_peak_pairs;    // [-] Eq. 3.5 per adjacent L pair
     std::vector<double> eta_energy_pairs;  // [-] Eq. 2.12 per adjacent L pair

@@ -139,13 +139,13 @@ private:
     void place();
     void grow();
     void set_stress(double budget_factor, double f0, double f1);
+    std::vector<double> band_stresses(std::size_t bands) const;
     double porosity() const;
     void eliminate_floaters();
     void bond_and_release(Specimen& out);
 
     // Cycles until the force ratio drops below tol or the budget runs out; returns the cycles.
     std::uint64_t settle(double tol, std::uint64_t budget, double f0, double f1, const char* phase);
-    void scale_all(double factor);
     void check_finite() const;
     std::vector<int> floaters() const;
     std::vector<int> contact_counts() const;
@@ -188,11 +188,6 @@ void Genesis::check_finite() const {
                        "; lower timestep_safety or check the contact moduli");
 }
 
-void Genesis::scale_all(double factor) {
-    Bodies& b = world_.bodies();
-    for (std::uint32_t i = 0; i < b.size(); ++i) b.set_radius(i, b.radius[i] * factor);
-    world_.refresh();
-}
 
 void Genesis::place() {
     const double w = def_.width, h = def_.height;
@@ -314,36 +309,72 @@ void Genesis::grow() {
     log("grown to the target porosity: mean contact stress " + num(stress()) + " Pa");
 }
 
+std::vector<double> Genesis::band_stresses(std::size_t bands) const {
+    // Mean contact stress per horizontal band: contacts binned by their midpoint's height.
+    const double h = def_.height / static_cast<double>(bands);
+    std::vector<double> sum(bands, 0.0);
+    const PairList& c = world_.contacts();
+    const Bodies& b = world_.bodies();
+    for (std::size_t k = 0; k < c.size(); ++k) {
+        const ContactState& st = c.state[k];
+        const double fn = st.fn + st.fdn + st.pb_fn;
+        if (fn == 0.0) continue;
+        const auto i = key_first(c.key[k]), j = key_second(c.key[k]);
+        const double ym = 0.5 * (b.y[i] + b.y[j]);
+        const auto band = static_cast<std::size_t>(std::clamp(ym / h, 0.0, static_cast<double>(bands) - 1.0));
+        sum[band] += fn * world_.separation(i, j).norm();
+    }
+    const double band_area = area_ / static_cast<double>(bands);
+    for (double& v : sum) v /= 2.0 * band_area;
+    return sum;
+}
+
 void Genesis::set_stress(double budget_factor, double f0, double f1) {
-    // A servo on the radii (P&C): every chunk of cycles all radii are scaled by
+    // A servo on the radii (P&C): every chunk of cycles the radii are scaled by
     // exp(-gain (p - target) / K), K = emod overestimating dp/d(ln r) of a 2D packing (so the
     // loop approaches the target from above without overshooting into the fragile, history-
     // dependent unjammed state). Below 2 % of the target the packing is loose and grows by a fixed
-    // small step. Done when p is within 5 % and the force ratio below 5e-3 three checks running.
+    // small step. Done when every band is within 10 % five checks running.
+    // Tall boxes (wave strips, 100+ diameters) are servoed in bands of about 15 diameters: one
+    // box-wide mean would let some bands jam while others stay loose, since stress needs many
+    // cycles to even out along a long column.
     const double target = def_.confining_stress;
     const double emod = def_.model.linear.emod;
     const std::uint64_t chunk = 50;
+    const auto bands = static_cast<std::size_t>(std::max(1.0, std::floor(def_.height / (15.0 * d_mean_))));
+    const double band_h = def_.height / static_cast<double>(bands);
     const auto budget = static_cast<std::uint64_t>(budget_factor * (100.0 * n_across_ + 5000.0));
+    Bodies& b = world_.bodies();
     int good = 0;
     std::uint64_t done = 0;
-    double p = stress();
+    std::vector<double> p = band_stresses(bands);
+    std::vector<double> factor(bands, 1.0);
     for (; done < budget; done += chunk) {
-        // dp/d(ln r): about 0.6 emod far above jamming, much softer near it
-        const double k = p > 10.0 * target ? emod : 0.2 * emod;
-        double du = -(p > 10.0 * target ? 0.5 : 0.1) * (p - target) / k;
-        if (p < 0.02 * target) du = 2e-5;
-        scale_all(std::exp(std::clamp(du, -5e-3, 1e-4)));
+        for (std::size_t k = 0; k < bands; ++k) {
+            // dp/d(ln r): about 0.6 emod far above jamming, much softer near it
+            const double kk = p[k] > 10.0 * target ? emod : 0.2 * emod;
+            double du = -(p[k] > 10.0 * target ? 0.5 : 0.1) * (p[k] - target) / kk;
+            if (p[k] < 0.02 * target) du = 2e-5;
+            factor[k] = std::exp(std::clamp(du, -5e-3, 1e-4));
+        }
+        for (std::uint32_t i = 0; i < b.size(); ++i) {
+            const auto k = static_cast<std::size_t>(std::clamp(b.y[i] / band_h, 0.0, static_cast<double>(bands) - 1.0));
+            b.set_radius(i, b.radius[i] * factor[k]);
+        }
+        world_.refresh();
         world_.run(chunk, ctx_);
         check_finite();
-        p = stress();
-        const bool ok = std::abs(p - target) <= 0.1 * target;
+        p = band_stresses(bands);
+        bool ok = true;
+        for (double v : p) ok = ok && std::abs(v - target) <= 0.1 * target;
         good = ok ? good + 1 : 0;
         if (good >= 5) break;
         progress_(f0 + (f1 - f0) * static_cast<double>(done) / static_cast<double>(budget),
                   "genesis: setting the isotropic stress");
     }
-    log("isotropic stress " + num(p) + " Pa after " + std::to_string(done) + " cycles of radius servo" +
-        (good >= 5 ? "" : " (budget exhausted)") + "; porosity " + num(porosity()));
+    log("isotropic stress " + num(stress()) + " Pa (" + std::to_string(bands) + " bands) after " +
+        std::to_string(done) + " cycles of radius servo" + (good >= 5 ? "" : " (budget exhausted)") +
+        "; porosity " + num(porosity()));
 }
 
 double Genesis::porosity() const {

@@ -164,6 +164,7 @@ json wave_result_to_json(const WaveResult& r, const WaveOutput& out) {
     o["steps"] = r.steps;
     o["sample_interval_s"] = r.sample_interval_s * out.history_stride;
     o["boundary_cp_m_s"] = r.boundary_cp_m_s;
+    o["impedance_c_m_s"] = opt(r.impedance_c_m_s);
     o["cp_m_s"] = opt(r.cp_m_s);
     o["eta_peak_pairs"] = r.eta_peak_pairs;
     o["eta_energy_pairs"] = r.eta_energy_pairs;
@@ -226,6 +227,7 @@ WavePoint wave_point_from_json(const json& r) {
     p.eta_peak = number_at(r, "eta_peak_mean");
     p.eta_energy = number_at(r, "eta_energy_mean");
     p.cp_m_s = number_at(r, "cp_m_s");
+    p.boundary_cp_m_s = number_at(r, "boundary_cp_m_s");
     p.mean_spacing_m = number_at(r, "mean_spacing_m");
     if (r.contains("theory") && r["theory"].contains("kelvin_voigt")) {
         const json& kv = r["theory"]["kelvin_voigt"];
@@ -309,10 +311,11 @@ Plan plan_sweep(const json& params, const std::vector<json>& children) {
         return json{{"scene", "wave"}, {"params", wave_def_to_json(sweep_point(d, b, cp), out)}};
     };
     if (children.empty()) {
-        // The first run measures C_p; the others reuse it for their viscous boundary.
+        // The first run measures the model's impedance; the others reuse it for their boundary.
         plan.next.push_back(child(values[0], std::nullopt));
     } else if (children.size() == 1) {
-        const std::optional<double> cp = points[0].cp_m_s > 0.0 ? std::optional<double>(points[0].cp_m_s) : std::nullopt;
+        const std::optional<double> cp =
+            points[0].boundary_cp_m_s > 0.0 ? std::optional<double>(points[0].boundary_cp_m_s) : std::nullopt;
         for (std::size_t k = 1; k < values.size(); ++k) plan.next.push_back(child(values[k], cp));
     }
     // Otherwise a batch is still running: the rows so far are the partial result, nothing new

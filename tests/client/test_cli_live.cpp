@@ -84,7 +84,7 @@ TEST_F(CliLive, PlainSubmitPrintsIdThenWaitAndCancel) {
     auto c = cli(server->url(), {"cancel", id});
     EXPECT_EQ(c.code, exit_ok) << c.err;
     auto w = cli(server->url(), {"wait", id});
-    EXPECT_EQ(w.code, exit_job_failed);  // dismissed
+    EXPECT_EQ(w.code, exit_job_failed) << w.err;  // dismissed
     EXPECT_NE(w.out.find("dismissed"), std::string::npos);
 }
 
