@@ -602,7 +602,12 @@ WaveResult run_wave(const WaveDef& d, const RunContext& ctx) {
     // error in C shows up as about 0.5 % of apparent attenuation per metre, tens of times the
     // dashpots' share. The affine estimate is 5-30 % off, so a probe run (until the pulse's 10 %
     // arrival has passed the last gauge, about a quarter of the full run) measures C_p first.
-    const WaveResult p = run_wave_pass(d, ctx, true);
+    // (The same scene's sweep and calibrate pass the first run's C on, so they probe once.)
+    // The probe runs without dashpots: the boundary is a property of the elastic medium, and
+    // every run on the same model (a sweep, a calibration) then gets the same boundary.
+    WaveDef elastic = d;
+    elastic.model.linear.dp_nratio = elastic.model.linear.dp_sratio = 0.0;
+    const WaveResult p = run_wave_pass(elastic, ctx, true);
     WaveDef full = d;
     if (p.cp_m_s) full.boundary_cp = p.cp_m_s;
     WaveResult r = run_wave_pass(full, ctx, false);
