@@ -44,27 +44,38 @@ run() {
 }
 
 echo
-echo "== 1. genesis: a bonded specimen"
+echo "== 1. genesis: a bonded specimen (fast: 20 mm x 50 mm; the paper's is 50 mm x 125 mm)"
 genesis=$(run genesis --set fidelity=fast)
-"$cli" result "$genesis" --get summary 2>/dev/null || "$cli" result "$genesis" | head -40
+"$cli" result "$genesis" --get specimen
 
 echo
-echo "== 2. ucs: uniaxial compression (UCS, E, nu; the paper: 68.6 MPa, 67.8 GPa, 0.25)"
+echo "== 2. ucs: uniaxial compression (the paper's Table 3.2: 68.6 MPa, 67.8 GPa, 0.25)"
 ucs=$(run ucs --set fidelity=fast)
-for key in ucs_pa youngs_pa poisson; do
-  printf '%-10s %s\n' "$key" "$("$cli" result "$ucs" --get "$key" 2>/dev/null || echo '?')"
+for key in ucs_pa youngs_pa poisson peak_strain; do
+  printf '%-12s %s\n' "$key" "$("$cli" result "$ucs" --get "$key")"
 done
 
 echo
-echo "== 3. sweep: eta(beta_n) at fast fidelity"
-sweep=$(run sweep --set fidelity=fast)
+echo "== 3. sweep: eta(beta_n) on the fast strip (8 m x 0.6 m, periodic sides; beta_s = 0.5)"
+sweep=$(run sweep --set fidelity=fast --set dp_sratio=0.5 --set 'dp_nratio_values=[0.2,0.4,0.6,0.8,1.0]')
 "$cli" result "$sweep" --get rows --table
 
 echo
-echo "== 4. calibrate: dp_nratio for a target eta"
-cal=$(run calibrate --set fidelity=fast --set eta_target=0.06)
-for key in status beta_n eta_target eta_achieved iterations; do
-  printf '%-13s %s\n' "$key" "$("$cli" result "$cal" --get "$key" 2>/dev/null || echo '?')"
+echo "== 4. calibrate: dp_nratio for a target eta (a 'field' value between two sweep rows)"
+target=$("$cli" --json result "$sweep" --get rows | python3 -c '
+import json, sys
+rows = json.load(sys.stdin)
+print((rows[2]["eta_peak"] + rows[3]["eta_peak"]) / 2)')
+cal=$(run calibrate --set fidelity=fast --set dp_sratio=0.5 --set "eta_target=$target")
+for key in status beta_n eta_target eta_achieved eta0 first_guess_paper_eq_3_6 first_guess_kelvin_voigt iterations; do
+  printf '%-26s %s\n' "$key" "$("$cli" result "$cal" --get "$key")"
+done
+
+echo
+echo "== 5. calibrate to the paper's 6 % (its Fig. 3.6 range): reachable?"
+paper=$(run calibrate --set fidelity=fast --set dp_sratio=0.5 --set eta_target=0.06)
+for key in status reason beta_n eta_achieved iterations; do
+  printf '%-13s %s\n' "$key" "$("$cli" result "$paper" --get "$key")"
 done
 
 echo
