@@ -7,6 +7,7 @@ demcal_add_test(test_core_engine SOURCES
   test_determinism.cpp
   test_wave_chain.cpp
   test_sweep_calibrate.cpp
+  test_extremes.cpp
   LIBS demcal_core)
 demcal_add_test(test_core_analysis SOURCES
   test_paper_formulas.cpp
