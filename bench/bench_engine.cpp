@@ -63,6 +63,8 @@ int main(int argc, char** argv) {
                 "p-steps/s", "contacts/s", "bytes/disk", "peak RSS MiB", "rebuilds");
     std::string json = "{\"bench\":\"engine\",\"cases\":[";
     bool first = true;
+    double at100k[2][2] = {{0.0, 0.0}, {0.0, 0.0}};  // [unbonded][threads - 1]
+    double bytes100k = 0.0;
     for (std::size_t n : {std::size_t{10000}, std::size_t{100000}, std::size_t{1000000}}) {
         if (n > max_disks) continue;
         for (bool bonded : {true, false}) {
@@ -80,6 +82,10 @@ int main(int argc, char** argv) {
                 const double cs = static_cast<double>(w.contacts().size()) * static_cast<double>(steps) / s;
                 const double bpd = static_cast<double>(w.memory_bytes()) / static_cast<double>(n);
                 const char* kind = bonded ? "bonded" : "unbonded";
+                if (n == 100000) {
+                    at100k[bonded ? 0 : 1][threads - 1] = ps;
+                    if (bonded) bytes100k = bpd;
+                }
                 std::printf("%-9s %9zu %7d %8llu %14.3e %14.3e %10.0f %11.1f %9llu\n", kind, n, threads,
                             static_cast<unsigned long long>(steps), ps, cs, bpd, peak_rss_mib(),
                             static_cast<unsigned long long>(w.rebuild_count() - rebuilds0));
@@ -98,5 +104,17 @@ int main(int argc, char** argv) {
     }
     json += "]}";
     std::printf("%s\n", json.c_str());
+    // Issue 7's targets for this machine, against the 100k-disk figures.
+    auto verdict = [](const char* what, double measured, double target, bool at_least) {
+        if (!(measured > 0.0)) return;
+        const bool met = at_least ? measured >= target : measured <= target;
+        std::printf("target %-42s %10.3e  measured %10.3e  %s", what, target, measured, met ? "met" : "MISSED");
+        if (!met) std::printf(" by %.0f %%", 100.0 * std::abs(measured - target) / target);
+        std::printf("\n");
+    };
+    verdict("bonded 100k, 1 thread [p-steps/s] >=", at100k[0][0], 2.0e7, true);
+    verdict("bonded 100k, 2 threads [p-steps/s] >=", at100k[0][1], 3.5e7, true);
+    verdict("unbonded 100k, 1 thread [p-steps/s] >=", at100k[1][0], 1.5e7, true);
+    verdict("state per disk, bonded 100k [bytes] <=", bytes100k, 400.0, false);
     return 0;
 }
