@@ -7,15 +7,13 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/validation.h"
+
 namespace demcal {
 
 namespace {
 
-std::string num(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
+using check::num;
 
 }  // namespace
 

@@ -5,34 +5,15 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/validation.h"
 
 namespace demcal {
 
-namespace {
-
-std::string num(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
-
-void require(bool ok, const std::string& field, const std::string& what, double value) {
-    if (!ok) throw InputError(field, what + " (got " + num(value) + ")");
-}
-
-void finite(double v, const std::string& field) { require(std::isfinite(v), field, "must be a finite number", v); }
-
-void positive(double v, const std::string& field) {
-    finite(v, field);
-    require(v > 0.0, field, "must be > 0", v);
-}
-
-void non_negative(double v, const std::string& field) {
-    finite(v, field);
-    require(v >= 0.0, field, "must be >= 0", v);
-}
-
-}  // namespace
+using check::finite;
+using check::non_negative;
+using check::num;
+using check::positive;
+using check::require;
 
 void validate_model(const ContactModelDef& m, const std::string& p) {
     positive(m.linear.emod, p + "/emod");

@@ -17,21 +17,15 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/validation.h"
 #include "core/probes.h"
 
 namespace demcal {
 
 namespace {
 
-std::string num(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
-
-void require(bool ok, const std::string& field, const std::string& what, double value) {
-    if (!ok) throw InputError(field, what + " (got " + num(value) + ")");
-}
+using check::num;
+using check::require;
 
 void in_range(double v, double lo, double hi, const std::string& field, const std::string& range) {
     require(std::isfinite(v) && v >= lo && v <= hi, field, "must be in " + range, v);

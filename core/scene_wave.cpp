@@ -8,6 +8,7 @@
 
 #include "core/attenuation_theory.h"
 #include "core/error.h"
+#include "core/validation.h"
 #include "core/probes.h"
 #include "core/scene_custom.h"
 #include "core/specimen.h"
@@ -27,15 +28,8 @@ std::string label(const char* prefix, std::size_t n) {
     return s;
 }
 
-std::string num(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
-
-void require(bool ok, const std::string& field, const std::string& what) {
-    if (!ok) throw InputError(field, what);
-}
+using check::num;
+using check::require;
 
 // The model the wave runs in, with the sets of disks the boundaries act on.
 struct WaveModel {

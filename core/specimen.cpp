@@ -43,6 +43,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/validation.h"
 #include "core/genesis_scene.h"
 #include "core/scene_custom.h"
 
@@ -54,20 +55,9 @@ constexpr std::uint32_t genesis_version = 1;  // bump when the algorithm changes
 constexpr double pi = std::numbers::pi;
 constexpr double initial_scale = 0.6;         // placement radii / final radii
 
-std::string num(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
-
-void require(bool ok, const std::string& field, const std::string& what, double value) {
-    if (!ok) throw InputError(field, what + " (got " + num(value) + ")");
-}
-
-void positive(double v, const std::string& field) {
-    require(std::isfinite(v), field, "must be a finite number", v);
-    require(v > 0.0, field, "must be > 0", v);
-}
+using check::num;
+using check::positive;
+using check::require;
 
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 

@@ -14,21 +14,6 @@ namespace {
 
 constexpr double r = 1e-3;
 
-// Total energy (stored + dissipated - work) sampled every `every` steps.
-std::vector<double> energy_series(World& w, int steps, int every) {
-    RunContext ctx;
-    std::vector<double> e;
-    for (int k = 0; k < steps; ++k) {
-        w.step(ctx);
-        if (k % every == 0) e.push_back(total_energy(w));
-    }
-    return e;
-}
-
-double mean(const std::vector<double>& v, std::size_t from, std::size_t to) {
-    return std::accumulate(v.begin() + static_cast<long>(from), v.begin() + static_cast<long>(to), 0.0) /
-           static_cast<double>(to - from);
-}
 
 
 }  // namespace

@@ -3,7 +3,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <numeric>
 #include <random>
+#include <vector>
 
 #include "core/scene_custom.h"
 #include "core/world.h"
@@ -59,5 +61,21 @@ inline CustomDef bonded_lattice(int nx, int ny, double r, double overlap_fractio
 }
 
 inline double total_energy(const World& w) { return w.energy().balance(); }
+
+// Total energy (stored + dissipated - work) sampled every `every` steps.
+inline std::vector<double> energy_series(World& w, int steps, int every) {
+    RunContext ctx;
+    std::vector<double> e;
+    for (int k = 0; k < steps; ++k) {
+        w.step(ctx);
+        if (k % every == 0) e.push_back(total_energy(w));
+    }
+    return e;
+}
+
+inline double mean(const std::vector<double>& v, std::size_t from, std::size_t to) {
+    return std::accumulate(v.begin() + static_cast<long>(from), v.begin() + static_cast<long>(to), 0.0) /
+           static_cast<double>(to - from);
+}
 
 }  // namespace demcal::test
