@@ -129,7 +129,13 @@ private:
     void place();
     void grow();
     void set_stress(double budget_factor, double f0, double f1);
-    std::vector<double> band_stresses(std::size_t bands) const;
+    struct Tiles {
+        std::size_t nx = 1, ny = 1;
+        double w = 0.0, h = 0.0;  // [m]
+        std::size_t of(double x, double y) const;
+    };
+    Tiles tiles() const;
+    std::vector<double> tile_stresses(const Tiles& t) const;
     double porosity() const;
     void eliminate_floaters();
     void bond_and_release(Specimen& out);
@@ -299,10 +305,26 @@ void Genesis::grow() {
     log("grown to the target porosity: mean contact stress " + num(stress()) + " Pa");
 }
 
-std::vector<double> Genesis::band_stresses(std::size_t bands) const {
-    // Mean contact stress per horizontal band: contacts binned by their midpoint's height.
-    const double h = def_.height / static_cast<double>(bands);
-    std::vector<double> sum(bands, 0.0);
+// Tiles of about 15 mean diameters: the servo's unit. A box-wide mean lets some regions jam
+// while others stay loose, since stress needs many cycles to even out over a long or wide box.
+Genesis::Tiles Genesis::tiles() const {
+    Tiles t;
+    t.nx = static_cast<std::size_t>(std::max(1.0, std::floor(def_.width / (15.0 * d_mean_))));
+    t.ny = static_cast<std::size_t>(std::max(1.0, std::floor(def_.height / (15.0 * d_mean_))));
+    t.w = def_.width / static_cast<double>(t.nx);
+    t.h = def_.height / static_cast<double>(t.ny);
+    return t;
+}
+
+std::size_t Genesis::Tiles::of(double x, double y) const {
+    const auto i = static_cast<std::size_t>(std::clamp(x / w, 0.0, static_cast<double>(nx) - 1.0));
+    const auto j = static_cast<std::size_t>(std::clamp(y / h, 0.0, static_cast<double>(ny) - 1.0));
+    return j * nx + i;
+}
+
+std::vector<double> Genesis::tile_stresses(const Tiles& t) const {
+    // Mean contact stress per tile: contacts binned by their midpoint.
+    std::vector<double> sum(t.nx * t.ny, 0.0);
     const PairList& c = world_.contacts();
     const Bodies& b = world_.bodies();
     for (std::size_t k = 0; k < c.size(); ++k) {
@@ -310,12 +332,13 @@ std::vector<double> Genesis::band_stresses(std::size_t bands) const {
         const double fn = st.fn + st.fdn + st.pb_fn;
         if (fn == 0.0) continue;
         const auto i = key_first(c.key[k]), j = key_second(c.key[k]);
-        const double ym = 0.5 * (b.y[i] + b.y[j]);
-        const auto band = static_cast<std::size_t>(std::clamp(ym / h, 0.0, static_cast<double>(bands) - 1.0));
-        sum[band] += fn * world_.separation(i, j).norm();
+        const Vec2 l = world_.separation(i, j);
+        double xm = b.x[i] + 0.5 * l.x;
+        if (def_.periodic_x) xm -= def_.width * std::floor(xm / def_.width);
+        sum[t.of(xm, b.y[i] + 0.5 * l.y)] += fn * l.norm();
     }
-    const double band_area = area_ / static_cast<double>(bands);
-    for (double& v : sum) v /= 2.0 * band_area;
+    const double tile_area = area_ / static_cast<double>(t.nx * t.ny);
+    for (double& v : sum) v /= 2.0 * tile_area;
     return sum;
 }
 
@@ -324,37 +347,31 @@ void Genesis::set_stress(double budget_factor, double f0, double f1) {
     // exp(-gain (p - target) / K), K = emod overestimating dp/d(ln r) of a 2D packing (so the
     // loop approaches the target from above without overshooting into the fragile, history-
     // dependent unjammed state). Below 2 % of the target the packing is loose and grows by a fixed
-    // small step. Done when every band is within 10 % five checks running.
-    // Tall boxes (wave strips, 100+ diameters) are servoed in bands of about 15 diameters: one
-    // box-wide mean would let some bands jam while others stay loose, since stress needs many
-    // cycles to even out along a long column.
+    // small step. Done when every tile is within 10 % five checks running. Each tile of ~15
+    // diameters is servoed on its own stress (tall strips and the paper's block need it).
     const double target = def_.confining_stress;
     const double emod = def_.model.linear.emod;
     const std::uint64_t chunk = 50;
-    const auto bands = static_cast<std::size_t>(std::max(1.0, std::floor(def_.height / (15.0 * d_mean_))));
-    const double band_h = def_.height / static_cast<double>(bands);
+    const Tiles t = tiles();
     const auto budget = static_cast<std::uint64_t>(budget_factor * (100.0 * n_across_ + 5000.0));
     Bodies& b = world_.bodies();
     int good = 0;
     std::uint64_t done = 0;
-    std::vector<double> p = band_stresses(bands);
-    std::vector<double> factor(bands, 1.0);
+    std::vector<double> p = tile_stresses(t);
+    std::vector<double> factor(p.size(), 1.0);
     for (; done < budget; done += chunk) {
-        for (std::size_t k = 0; k < bands; ++k) {
+        for (std::size_t k = 0; k < p.size(); ++k) {
             // dp/d(ln r): about 0.6 emod far above jamming, much softer near it
             const double kk = p[k] > 10.0 * target ? emod : 0.2 * emod;
             double du = -(p[k] > 10.0 * target ? 0.5 : 0.1) * (p[k] - target) / kk;
             if (p[k] < 0.02 * target) du = 2e-5;
             factor[k] = std::exp(std::clamp(du, -5e-3, 1e-4));
         }
-        for (std::uint32_t i = 0; i < b.size(); ++i) {
-            const auto k = static_cast<std::size_t>(std::clamp(b.y[i] / band_h, 0.0, static_cast<double>(bands) - 1.0));
-            b.set_radius(i, b.radius[i] * factor[k]);
-        }
+        for (std::uint32_t i = 0; i < b.size(); ++i) b.set_radius(i, b.radius[i] * factor[t.of(b.x[i], b.y[i])]);
         world_.refresh();
         world_.run(chunk, ctx_);
         check_finite();
-        p = band_stresses(bands);
+        p = tile_stresses(t);
         bool ok = true;
         for (double v : p) ok = ok && std::abs(v - target) <= 0.1 * target;
         good = ok ? good + 1 : 0;
@@ -362,7 +379,7 @@ void Genesis::set_stress(double budget_factor, double f0, double f1) {
         progress_(f0 + (f1 - f0) * static_cast<double>(done) / static_cast<double>(budget),
                   "genesis: setting the isotropic stress");
     }
-    log("isotropic stress " + num(stress()) + " Pa (" + std::to_string(bands) + " bands) after " +
+    log("isotropic stress " + num(stress()) + " Pa (" + std::to_string(p.size()) + " tiles) after " +
         std::to_string(done) + " cycles of radius servo" + (good >= 5 ? "" : " (budget exhausted)") +
         "; porosity " + num(porosity()));
 }
@@ -416,10 +433,16 @@ void Genesis::eliminate_floaters() {
     std::size_t first = 0;
     const auto kth = static_cast<std::size_t>(std::max(1, def_.min_contacts)) - 1;
     const int rounds = 30;
+    std::size_t previous = 0;
+    int worse = 0;
     for (int it = 0; it < rounds; ++it) {
         const std::vector<int> f = floaters();
         if (it == 0) first = f.size();
         if (f.empty()) break;
+        // Growing floaters must not loosen the rest: stop when the count rises twice running.
+        worse = (it > 0 && f.size() > previous) ? worse + 1 : 0;
+        previous = f.size();
+        if (worse >= 2) break;
         const double tol = contact_tolerance();
         std::vector<std::vector<double>> need(b.size());  // radius that would touch each neighbour
         std::vector<char> is_floater(b.size(), 0);
@@ -482,8 +505,17 @@ void Genesis::bond_and_release(Specimen& out) {
 
     world_.walls().clear();
     world_.refresh();
-    const auto budget = static_cast<std::uint64_t>(40.0 * n_across_ + 1000.0);
-    settle(1e-3, budget, 0.95, 1.0, "relaxing without the vessel");
+    // Relax until the assembly is at rest: the wave and UCS scenes start from this state, and a
+    // specimen still moving would be measured as signal.
+    const auto budget = static_cast<std::uint64_t>(120.0 * n_across_ + 3000.0);
+    settle(1e-4, budget, 0.95, 1.0, "relaxing without the vessel");
+    // Stored at rest: the residual velocities of the damped relaxation are not part of the state.
+    {
+        Bodies& bb = world_.bodies();
+        std::fill(bb.vx.begin(), bb.vx.end(), 0.0);
+        std::fill(bb.vy.begin(), bb.vy.end(), 0.0);
+        std::fill(bb.omega.begin(), bb.omega.end(), 0.0);
+    }
 
     double solid = 0.0;
     for (double r : b.radius) solid += pi * r * r;

@@ -71,7 +71,8 @@ TEST(StripCalibrate, RecoversTheDampingRatioThatMadeTheTarget) {
 }
 
 TEST(StripCalibrate, TargetBelowEta0IsUnreachableNotAnError) {
-    const json r = run("calibrate", {{"fidelity", "fast"}, {"eta_target", 1e-6}});
+    // The energy definition: the strip's eta_0 by Eq. 2.12 is about 1e-3, well above 1e-5.
+    const json r = run("calibrate", {{"fidelity", "fast"}, {"eta_target", 1e-5}, {"measure", "energy"}});
     EXPECT_EQ(r["status"], "unreachable");
     EXPECT_NE(r["reason"].get<std::string>().find("eta_0"), std::string::npos);
     EXPECT_EQ(r["iterations"], 1);
