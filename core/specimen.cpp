@@ -433,16 +433,13 @@ void Genesis::eliminate_floaters() {
     std::size_t first = 0;
     const auto kth = static_cast<std::size_t>(std::max(1, def_.min_contacts)) - 1;
     const int rounds = 30;
-    std::size_t previous = 0;
-    int worse = 0;
     for (int it = 0; it < rounds; ++it) {
         const std::vector<int> f = floaters();
         if (it == 0) first = f.size();
         if (f.empty()) break;
-        // Growing floaters must not loosen the rest: stop when the count rises twice running.
-        worse = (it > 0 && f.size() > previous) ? worse + 1 : 0;
-        previous = f.size();
-        if (worse >= 2) break;
+        // Growing floaters must not loosen the rest: stop a runaway (the count doubling), which
+        // a box-wide stress servo produced on the paper's 8 m x 6 m block.
+        if (f.size() > 2 * first + 10) break;
         const double tol = contact_tolerance();
         std::vector<std::vector<double>> need(b.size());  // radius that would touch each neighbour
         std::vector<char> is_floater(b.size(), 0);
