@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/fidelity.h"
 #include "core/run_context.h"
 #include "core/specimen.h"
 
@@ -14,7 +15,7 @@ namespace demcal {
 // Size presets of a specimen scene (SPEC §6): `paper` is the paper's 50 mm x 125 mm specimen,
 // `standard` the same (a UCS needs the whole specimen), `fast` a 20 mm x 50 mm specimen of the
 // same disks for tests and quick looks. (Same values as the wave scene's Fidelity.)
-enum class SpecimenFidelity { fast, standard, paper };
+using SpecimenFidelity = Fidelity;  // one set of presets for every scene (core/fidelity.h)
 
 // The specimen of a preset: the paper's Table 3.1 defaults with the preset's box.
 SpecimenDef specimen_preset(SpecimenFidelity f);

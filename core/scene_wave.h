@@ -24,12 +24,12 @@
 #include <vector>
 
 #include "core/contact_model.h"
+#include "core/fidelity.h"
 #include "core/paper_formulas.h"
 #include "core/run_context.h"
 
 namespace demcal {
 
-enum class Fidelity { fast, standard, paper };
 enum class WaveGeometry { chain, strip, block };
 enum class WaveSource { velocity, stress };
 

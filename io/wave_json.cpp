@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "io/genesis_json.h"
 #include "io/json_reader.h"
 #include "io/model_json.h"
 
@@ -12,15 +13,6 @@ using nlohmann::json;
 
 namespace {
 
-Fidelity fidelity_from(const std::string& s) {
-    if (s == "fast") return Fidelity::fast;
-    if (s == "standard") return Fidelity::standard;
-    if (s == "paper") return Fidelity::paper;
-    throw InputError("/fidelity", "must be \"fast\", \"standard\" or \"paper\" (got \"" + s + "\")");
-}
-const char* fidelity_name(Fidelity f) {
-    return f == Fidelity::fast ? "fast" : f == Fidelity::paper ? "paper" : "standard";
-}
 const char* geometry_name(WaveGeometry g) {
     return g == WaveGeometry::chain ? "chain" : g == WaveGeometry::block ? "block" : "strip";
 }
@@ -83,14 +75,14 @@ void read_wave_keys(ObjectReader& r, WaveDef& d, WaveOutput* out) {
 
 WaveDef preset_from(ObjectReader& r) {
     const std::string f = r.string("fidelity", "standard");
-    WaveDef d = wave_preset(fidelity_from(f));
+    WaveDef d = wave_preset(specimen_fidelity_from(f));
     // The paper's Table 3.1 model is the default of every scene; the wave presets only add the
     // dashpots (0.5 / 0.5, the paper's Figs. 3.4-3.5).
     return d;
 }
 
 void write_wave_keys(const WaveDef& d, json& o) {
-    o["fidelity"] = fidelity_name(d.fidelity);
+    o["fidelity"] = specimen_fidelity_name(d.fidelity);
     o["geometry"] = geometry_name(d.geometry);
     o["length"] = d.length;
     o["width"] = d.width;
