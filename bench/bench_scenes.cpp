@@ -3,8 +3,7 @@
 // setting this machine affords (named in the output). Runs through the same JSON layer as
 // demcal-run and the server.
 //
-// Usage: bench_scenes [wave|ucs|sweep|all] [--with-paper]   (text table, then one JSON line)
-//   --with-paper adds the wave test on the paper's 8 m x 6 m block (~31 000 disks; long).
+// Usage: bench_scenes [wave|ucs|sweep|all]   (text table, then one JSON line)
 
 #include <nlohmann/json.hpp>
 
@@ -46,7 +45,7 @@ double num(const json& j, const char* k) { return j.contains(k) && j[k].is_numbe
 
 double dev(double v, double ref) { return std::isfinite(v) && std::isfinite(ref) && ref != 0.0 ? 100.0 * (v - ref) / std::abs(ref) : NAN; }
 
-json wave_table(bool with_paper) {
+json wave_table() {
     // Reference: the standard strip at half the particle size (the finest this machine runs in
     // a few minutes). Knobs: geometry/particle size (fidelity), timestep safety, sampling.
     const json common = {{"dp_nratio", 0.5}, {"dp_sratio", 0.5}, {"histories", false}};
@@ -58,23 +57,26 @@ json wave_table(bool with_paper) {
         {"wave", "standard, timestep_safety 0.4", with({{"fidelity", "standard"}, {"timestep_safety", 0.4}})},
         {"wave", "standard, strip 0.25 m wide", with({{"fidelity", "standard"}, {"width", 0.25}})},
         {"wave", "standard, 1 thread", with({{"fidelity", "standard"}}), 1},
+        {"wave", "paper (block 8 m x 6 m, D 60-100 mm)", with({{"fidelity", "paper"}})},
     };
-    if (with_paper) cases.push_back({"wave", "paper (block 8 m x 6 m, D 30-50 mm)", with({{"fidelity", "paper"}})});
     std::vector<Outcome> out;
     for (const auto& c : cases) out.push_back(run(c));
     const json& ref = out.front().result;
     std::printf("\nwave (dp_nratio 0.5, dp_sratio 0.5, 100 Hz); deviation from the reference in %%\n");
-    std::printf("%-40s %8s %10s %8s %10s %8s %10s %8s %10s %8s\n", "setting", "disks", "p-steps", "wall s",
-                "eta_peak", "dev", "eta_energy", "dev", "cp m/s", "dev");
+    std::printf("(run s: the wave runs, probe included; gen s: the packing's genesis, 0 when another case made it)\n");
+    std::printf("%-40s %8s %10s %8s %8s %10s %8s %10s %8s %10s %8s\n", "setting", "disks", "p-steps", "run s",
+                "gen s", "eta_peak", "dev", "eta_energy", "dev", "cp m/s", "dev");
     json rows = json::array();
     for (const auto& o : out) {
         const json& r = o.result;
         const double ps = num(r, "particles") * num(r, "steps");
-        std::printf("%-40s %8.0f %10.3e %8.1f %10.3e %8.1f %10.3e %8.1f %10.0f %8.2f\n", o.c.label.c_str(),
-                    num(r, "particles"), ps, o.wall_s, num(r, "eta_peak_mean"), dev(num(r, "eta_peak_mean"), num(ref, "eta_peak_mean")),
+        const double gen = num(r, "genesis_wall_time_s");
+        std::printf("%-40s %8.0f %10.3e %8.1f %8.1f %10.3e %8.1f %10.3e %8.1f %10.0f %8.2f\n", o.c.label.c_str(),
+                    num(r, "particles"), ps, o.wall_s - gen, gen, num(r, "eta_peak_mean"), dev(num(r, "eta_peak_mean"), num(ref, "eta_peak_mean")),
                     num(r, "eta_energy_mean"), dev(num(r, "eta_energy_mean"), num(ref, "eta_energy_mean")),
                     num(r, "cp_m_s"), dev(num(r, "cp_m_s"), num(ref, "cp_m_s")));
-        rows.push_back({{"setting", o.c.label}, {"disks", num(r, "particles")}, {"particle_steps", ps}, {"wall_s", o.wall_s},
+        rows.push_back({{"setting", o.c.label}, {"disks", num(r, "particles")}, {"particle_steps", ps}, {"run_s", o.wall_s - gen},
+                        {"genesis_s", gen},
                         {"eta_peak", num(r, "eta_peak_mean")}, {"eta_energy", num(r, "eta_energy_mean")}, {"cp_m_s", num(r, "cp_m_s")}});
     }
     return rows;
@@ -93,17 +95,20 @@ json ucs_table() {
     for (const auto& c : cases) out.push_back(run(c));
     const json& ref = out.front().result;
     std::printf("\nucs; deviation from the reference in %%\n");
-    std::printf("%-44s %8s %10s %8s %9s %7s %9s %7s %7s %7s\n", "setting", "disks", "p-steps", "wall s", "UCS MPa", "dev",
-                "E GPa", "dev", "nu", "dev");
+    std::printf("%-44s %8s %10s %8s %8s %9s %7s %9s %7s %7s %7s\n", "setting", "disks", "p-steps", "run s", "gen s",
+                "UCS MPa", "dev", "E GPa", "dev", "nu", "dev");
     json rows = json::array();
     for (const auto& o : out) {
         const json& r = o.result;
         const double disks = r.contains("specimen") ? num(r["specimen"], "particles") : NAN;
         const double ps = disks * num(r, "steps");
-        std::printf("%-44s %8.0f %10.3e %8.1f %9.2f %7.1f %9.2f %7.1f %7.3f %7.1f\n", o.c.label.c_str(), disks, ps, o.wall_s,
+        const double gen = num(r, "genesis_wall_time_s");
+        std::printf("%-44s %8.0f %10.3e %8.1f %8.1f %9.2f %7.1f %9.2f %7.1f %7.3f %7.1f\n", o.c.label.c_str(), disks, ps,
+                    o.wall_s - gen, gen,
                     num(r, "ucs_pa") / 1e6, dev(num(r, "ucs_pa"), num(ref, "ucs_pa")), num(r, "youngs_pa") / 1e9,
                     dev(num(r, "youngs_pa"), num(ref, "youngs_pa")), num(r, "poisson"), dev(num(r, "poisson"), num(ref, "poisson")));
-        rows.push_back({{"setting", o.c.label}, {"disks", disks}, {"particle_steps", ps}, {"wall_s", o.wall_s},
+        rows.push_back({{"setting", o.c.label}, {"disks", disks}, {"particle_steps", ps}, {"run_s", o.wall_s - gen},
+                        {"genesis_s", gen},
                         {"ucs_pa", num(r, "ucs_pa")}, {"youngs_pa", num(r, "youngs_pa")}, {"poisson", num(r, "poisson")}});
     }
     return rows;
@@ -126,10 +131,8 @@ json sweep_table() {
 
 int main(int argc, char** argv) {
     const std::string what = argc > 1 ? argv[1] : "all";
-    bool with_paper = false;
-    for (int k = 1; k < argc; ++k) with_paper = with_paper || std::string(argv[k]) == "--with-paper";
     json all = {{"bench", "scenes"}};
-    if (what == "wave" || what == "all") all["wave"] = wave_table(with_paper);
+    if (what == "wave" || what == "all") all["wave"] = wave_table();
     if (what == "ucs" || what == "all") all["ucs"] = ucs_table();
     if (what == "sweep" || what == "all") all["sweep"] = sweep_table();
     std::printf("%s\n", all.dump().c_str());

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # make bench: runs every benchmark and keeps its output under bench/results/ (committed, so a
-# regression is one diff away). Usage: bench/run_all.sh <build_dir> [--with-paper]
+# regression is one diff away). Usage: bench/run_all.sh <build_dir>
 set -euo pipefail
 build=${1:?usage: bench/run_all.sh <build_dir>}
 shift || true
@@ -8,5 +8,4 @@ out="$(dirname "$0")/results"
 mkdir -p "$out"
 { echo "# $(date -u +%F) $(uname -m), $(nproc) cores, $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | xargs)"; } > "$out/machine.txt"
 "$build/bench/bench_engine" | tee "$out/engine.txt"
-"$build/bench/bench_ucs" | tee "$out/ucs.txt"
-"$build/bench/bench_scenes" all "$@" | tee "$out/scenes.txt"
+"$build/bench/bench_scenes" all | tee "$out/scenes.txt"

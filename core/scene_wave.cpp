@@ -8,6 +8,7 @@
 
 #include "core/attenuation_theory.h"
 #include "core/error.h"
+#include "core/genesis_scene.h"
 #include "core/validation.h"
 #include "core/probes.h"
 #include "core/scene_custom.h"
@@ -38,6 +39,7 @@ struct WaveModel {
     double x_min = 0.0, x_max = 0.0;  // [m] lateral extent
     double y0 = 0.0;                  // [m] source face (distances are measured from here)
     double area = 0.0;                // [m^2] model area for the bulk density
+    double genesis_wall_s = 0.0;      // [s] spent generating the packing (0: cached)
 };
 
 WaveModel build_chain(const WaveDef& d) {
@@ -76,14 +78,16 @@ WaveModel build_packing(const WaveDef& d, const RunContext& ctx) {
     // The specimen does not depend on the dashpots: one specimen serves a whole dp_nratio sweep.
     sd.model.linear.dp_nratio = sd.model.linear.dp_sratio = 0.0;
     sd.seed = d.seed;
-    const Specimen spec = generate_specimen(sd, ctx);
+    const TimedSpecimen ts = generate_specimen_timed(sd, ctx);
+    const Specimen& spec = ts.specimen;
 
     WorldSettings s;
     s.model = d.model;
     s.timestep = d.timestep;
     s.timestep_safety = d.timestep_safety;
     if (sd.periodic_x) s.periodic_x = std::make_pair(spec.box_x_min, spec.box_x_max);
-    WaveModel m{world_from_specimen(spec, s), {}, {}, spec.box_x_min, spec.box_x_max, 0.0, 0.0};
+    WaveModel m{world_from_specimen(spec, s), {}, {}, spec.box_x_min, spec.box_x_max, 0.0, 0.0,
+                ts.cached ? 0.0 : ts.wall_time_s};
     m.world.set_model(d.model);  // mix the dashpots in, keeping bonds and forces
     const Bodies& b = m.world.bodies();
     double lo = 1e300, hi = -1e300;
@@ -202,12 +206,13 @@ WaveDef wave_preset(Fidelity f) {
             break;
         case Fidelity::paper:
             // The paper's 8 m x 6 m block. Its specimen-size disks (D <= 2.49 mm) would be over
-            // 10 million; 30-50 mm disks (about 31 000) fit this machine, at 100 Hz still
-            // about 100 disks per wavelength.
+            // 10 million; 60-100 mm disks (about 7 800) fit this machine: at 100 Hz that is still
+            // about 600 disks per wavelength. (The 30-50 mm disks of `standard` make a 31 000-disk
+            // block whose genesis alone took over 30 minutes here.)
             d.geometry = WaveGeometry::block;
             d.width = 6.0;
-            d.d_min = 0.03;
-            d.d_max = 0.05;
+            d.d_min = 0.06;
+            d.d_max = 0.10;
             break;
     }
     d.model.linear.dp_nratio = 0.5;
@@ -267,6 +272,7 @@ WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx, bool probe) {
     World& w = m.world;
     Bodies& b = w.bodies();
     res.particles = b.size();
+    res.genesis_wall_s = m.genesis_wall_s;
     double total_mass = 0.0;
     for (std::size_t i = 0; i < b.size(); ++i) total_mass += b.mass[i];
     res.bulk_density = total_mass / m.area;
@@ -605,6 +611,7 @@ WaveResult run_wave(const WaveDef& d, const RunContext& ctx) {
     WaveDef full = d;
     if (p.cp_m_s) full.boundary_cp = p.cp_m_s;
     WaveResult r = run_wave_pass(full, ctx, false);
+    r.genesis_wall_s += p.genesis_wall_s;
     if (!p.cp_m_s) r.warnings.push_back("the probe run saw no arrival: the viscous boundary uses an estimate of C");
     return r;
 }

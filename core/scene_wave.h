@@ -121,6 +121,7 @@ struct WaveResult {
     double dp_nratio = 0.0;            // [-] as run
     double dp_sratio = 0.0;            // [-]
     std::size_t particles = 0;
+    double genesis_wall_s = 0.0;       // [s] generating the packing in this run (0: from a cache)
     double bulk_density = 0.0;         // [kg/m^3]
     double timestep_s = 0.0;
     std::uint64_t steps = 0;

@@ -106,6 +106,57 @@ void World::accumulate_retired(const ContactState& st) {
     e_retired_break_ += st.e_break;
 }
 
+// In place, so a rebuild needs no second copy of the contact list (its config and state are
+// most of the engine's memory). Pass 1 walks the sorted list and the sorted candidates forwards,
+// compacting the survivors to the front (the write index never passes the read index) and
+// noting the new keys; pass 2 merges the new keys in from the back (the write index never falls
+// below the read index). The result is the same sorted list a merge into a fresh buffer gives.
+template <class Mix>
+void World::merge_candidates(PairList& list, bool keep_bonded, Mix&& mix) {
+    fresh_.clear();
+    std::size_t w = 0, a = 0, c = 0;
+    auto keep = [&](std::size_t k) {
+        if (w != k) {
+            list.key[w] = list.key[k];
+            list.config[w] = list.config[k];
+            list.state[w] = list.state[k];
+        }
+        ++w;
+    };
+    const std::size_t n_old = list.size();
+    while (a < n_old || c < candidates_.size()) {
+        if (c == candidates_.size() || (a < n_old && list.key[a] < candidates_[c])) {
+            if (keep_bonded && list.state[a].bond == BondState::bonded) keep(a);
+            else accumulate_retired(list.state[a]);
+            ++a;
+        } else if (a == n_old || candidates_[c] < list.key[a]) {
+            fresh_.push_back(candidates_[c++]);
+        } else {
+            keep(a++);
+            ++c;
+        }
+    }
+    const std::size_t total = w + fresh_.size();
+    list.key.resize(total);
+    list.config.resize(total);
+    list.state.resize(total);
+    std::size_t o = total, i = w, j = fresh_.size();
+    while (j > 0) {
+        --o;
+        if (i > 0 && list.key[i - 1] > fresh_[j - 1]) {
+            --i;
+            list.key[o] = list.key[i];
+            list.config[o] = list.config[i];
+            list.state[o] = list.state[i];
+        } else {
+            --j;
+            list.key[o] = fresh_[j];
+            list.config[o] = mix(fresh_[j]);
+            list.state[o] = ContactState{};
+        }
+    }
+}
+
 namespace {
 
 // Closest point on segment [a, b] to p.
@@ -131,35 +182,12 @@ void World::rebuild() {
     const Bodies& b = bodies_;
     grid_.find_pairs(b, margin_, settings_.periodic_x, candidates_);
 
-    // Merge the sorted old list with the sorted candidates: surviving pairs keep their state,
-    // new pairs are mixed, bonded pairs are kept even when they left the margin.
-    scratch_.clear();
-    const PairList& old = contacts_;
-    std::size_t a = 0, c = 0;
-    auto push_old = [&](std::size_t k) {
-        scratch_.key.push_back(old.key[k]);
-        scratch_.config.push_back(old.config[k]);
-        scratch_.state.push_back(old.state[k]);
-    };
-    while (a < old.size() || c < candidates_.size()) {
-        if (c == candidates_.size() || (a < old.size() && old.key[a] < candidates_[c])) {
-            if (old.state[a].bond == BondState::bonded) push_old(a);
-            else accumulate_retired(old.state[a]);
-            ++a;
-        } else if (a == old.size() || candidates_[c] < old.key[a]) {
-            const std::uint32_t i = key_first(candidates_[c]), j = key_second(candidates_[c]);
-            scratch_.key.push_back(candidates_[c]);
-            scratch_.config.push_back(
-                mix_ball_ball(settings_.model, b.radius[i], b.radius[j], b.mass[i], b.mass[j]));
-            scratch_.state.emplace_back();
-            ++c;
-        } else {
-            push_old(a);
-            ++a;
-            ++c;
-        }
-    }
-    std::swap(contacts_, scratch_);
+    // Surviving pairs keep their state, new pairs are mixed, bonded pairs are kept even when
+    // they left the margin.
+    merge_candidates(contacts_, true, [&](std::uint64_t key) {
+        const std::uint32_t i = key_first(key), j = key_second(key);
+        return mix_ball_ball(settings_.model, b.radius[i], b.radius[j], b.mass[i], b.mass[j]);
+    });
 
     // Ball-wall candidates (few walls: a direct loop), merged the same way.
     candidates_.clear();
@@ -172,29 +200,10 @@ void World::rebuild() {
         }
     }
     std::sort(candidates_.begin(), candidates_.end());
-    scratch_.clear();
-    const PairList& oldw = wall_contacts_;
-    a = 0;
-    c = 0;
-    while (a < oldw.size() || c < candidates_.size()) {
-        if (c == candidates_.size() || (a < oldw.size() && oldw.key[a] < candidates_[c])) {
-            accumulate_retired(oldw.state[a]);
-            ++a;
-        } else if (a == oldw.size() || candidates_[c] < oldw.key[a]) {
-            const std::uint32_t i = key_first(candidates_[c]), w = key_second(candidates_[c]);
-            scratch_.key.push_back(candidates_[c]);
-            scratch_.config.push_back(mix_ball_wall(walls_[w].material, b.radius[i], b.mass[i]));
-            scratch_.state.emplace_back();
-            ++c;
-        } else {
-            scratch_.key.push_back(oldw.key[a]);
-            scratch_.config.push_back(oldw.config[a]);
-            scratch_.state.push_back(oldw.state[a]);
-            ++a;
-            ++c;
-        }
-    }
-    std::swap(wall_contacts_, scratch_);
+    merge_candidates(wall_contacts_, false, [&](std::uint64_t key) {
+        const std::uint32_t i = key_first(key), w = key_second(key);
+        return mix_ball_wall(walls_[w].material, b.radius[i], b.mass[i]);
+    });
 
     std::copy(b.x.begin(), b.x.end(), bodies_.x_ref.begin());
     std::copy(b.y.begin(), b.y.end(), bodies_.y_ref.begin());
@@ -728,9 +737,9 @@ std::size_t World::memory_bytes() const {
                           &krot_raw_, &cn_sum_, &cs_sum_, &crot_sum_})
         n += bytes(*v);
     n += bytes(b.fixed);
-    for (const PairList* l : {&contacts_, &wall_contacts_, &scratch_})
+    for (const PairList* l : {&contacts_, &wall_contacts_})
         n += bytes(l->key) + bytes(l->config) + bytes(l->state);
-    n += bytes(candidates_) + bytes(gather_) + bytes(gather_offset_);
+    n += bytes(candidates_) + bytes(fresh_) + bytes(gather_) + bytes(gather_offset_);
     return n;
 }
 

@@ -187,6 +187,8 @@ private:
     void compute_timestep();
     void wrap_periodic(std::uint32_t i);
     void accumulate_retired(const ContactState& st);
+    template <class Mix>
+    void merge_candidates(PairList& list, bool keep_bonded, Mix&& mix);
     void clear_broken_bond_configs();
 
     WorldSettings settings_;
@@ -198,7 +200,7 @@ private:
 
     PairList contacts_;       // ball-ball
     PairList wall_contacts_;  // (body << 32) | wall
-    PairList scratch_;        // rebuild buffer (swapped with contacts_)
+    std::vector<std::uint64_t> fresh_;  // rebuild: keys of the pairs new to a list
     std::vector<std::uint64_t> candidates_;
     NeighborGrid grid_;
 

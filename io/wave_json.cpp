@@ -151,6 +151,7 @@ json wave_result_to_json(const WaveResult& r, const WaveOutput& out) {
     o["dp_nratio"] = r.dp_nratio;
     o["dp_sratio"] = r.dp_sratio;
     o["particles"] = r.particles;
+    o["genesis_wall_time_s"] = r.genesis_wall_s;
     o["bulk_density_kg_m3"] = r.bulk_density;
     o["timestep_s"] = r.timestep_s;
     o["steps"] = r.steps;

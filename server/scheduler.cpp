@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "io/job.h"
+#include "io/provenance.h"
 #include "io/scene_registry.h"
 
 namespace demcal::server {
@@ -96,7 +97,17 @@ void Scheduler::advance(const std::string& parent_id) {
     }
     if (plan.result) {
         forget_children();
-        if (store_.composite_success(parent_id, plan.result->dump()))
+        // The same provenance a demcal-run result carries, so a sweep run on the server can be
+        // reproduced from its result alone; its cost is spread over children on the pool, so
+        // it states the children and the start instead of threads and one wall time.
+        json result = *plan.result;
+        json prov = io::provenance(parent->process_id, io::resolved_params(parent->process_id, json::parse(parent->inputs)), 0, 0.0);
+        prov.erase("threads");
+        prov.erase("wall_time_s");
+        prov["children"] = total;
+        prov["started"] = parent->started ? json(*parent->started) : json();
+        result["provenance"] = std::move(prov);
+        if (store_.composite_success(parent_id, result.dump()))
             spdlog::info("job {} successful ({} children)", parent_id, total);
         return;
     }

@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "core/error.h"
+#include "core/genesis_scene.h"
 #include "core/scene_wave.h"
 #include "core/wave_analysis.h"
 
@@ -118,4 +119,34 @@ TEST(WaveInput, RejectsLocalDampingBadFrequencyAndGaugesOutside) {
     WaveDef e = d;
     e.density_scaling = true;
     EXPECT_EQ(field_of(e), "/density_scaling");
+}
+
+TEST(WavePresets, PaperIsTheBlockAtAParticleSizeThisMachineRuns) {
+    // The paper's set-up literally (8 m x 6 m block, free sides, 100 Hz, 0.01 m/s, L1..L7 by
+    // default) at D 60-100 mm: a few thousand disks, not the 31 000 of D 30-50 mm.
+    const WaveDef p = wave_preset(Fidelity::paper);
+    EXPECT_EQ(p.geometry, WaveGeometry::block);
+    EXPECT_DOUBLE_EQ(p.length, 8.0);
+    EXPECT_DOUBLE_EQ(p.width, 6.0);
+    EXPECT_DOUBLE_EQ(p.frequency, 100.0);
+    EXPECT_DOUBLE_EQ(p.amplitude, 0.01);
+    EXPECT_TRUE(p.gauges.empty());
+    EXPECT_EQ(p.transverse_gauges, 6);
+    EXPECT_NO_THROW(validate(p));
+    SpecimenDef sd;
+    sd.width = p.width;
+    sd.height = p.length;
+    sd.d_min = p.d_min;
+    sd.d_max = p.d_max;
+    sd.porosity = p.porosity;
+    const std::size_t n = estimate_particle_count(sd);
+    EXPECT_GT(n, 5000u);
+    EXPECT_LT(n, 12000u);
+    // 100 Hz must stay far above the 20-disks-per-wavelength rule (physics.md 5.3) at C ~ 6 km/s.
+    EXPECT_GT(6000.0 / p.frequency / p.d_max, 20.0 * 20.0);
+
+    const WaveDef s = wave_preset(Fidelity::standard);
+    EXPECT_EQ(s.geometry, WaveGeometry::strip);
+    EXPECT_LT(s.d_max, p.d_max);
+    EXPECT_EQ(wave_preset(Fidelity::fast).geometry, WaveGeometry::strip);
 }

@@ -17,7 +17,10 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "tests/server/server_process.h"
 
@@ -443,15 +446,40 @@ TEST(RealRunner, CancelLongCustomRunWithinOneSecond) {
     std::printf("[ figures ] real demcal-run stopped %.3f s after DELETE\n", secs);
 }
 
-// A sweep is a parent job whose children run on the same pool. Skipped until io lists `sweep`.
+// Every process kind, submitted over HTTP and run by the real demcal-run at fast fidelity (the
+// chain for the wave scenes: seconds, not minutes), ends successful with its own result keys.
+TEST(RealRunner, EveryProcessKindRunsToItsResult) {
+    TempDir dir;
+    ServerProcess server(dir.str(), {"--workers", "2"}, demcal::test::real_runner());
+    auto c = server.client();
+    const std::vector<std::pair<std::string, std::pair<std::string, std::string>>> kinds = {
+        {"genesis", {R"({"inputs":{"fidelity":"fast"}})", "specimen"}},
+        {"ucs", {R"({"inputs":{"fidelity":"fast"}})", "ucs_pa"}},
+        {"wave", {R"({"inputs":{"fidelity":"fast","geometry":"chain","dp_nratio":0.3}})", "eta_energy_mean"}},
+        {"calibrate", {R"({"inputs":{"fidelity":"fast","geometry":"chain","eta_target":0.001,"max_runs":4}})", "status"}},
+    };
+    std::vector<std::string> ids;
+    for (const auto& [kind, body_key] : kinds) {
+        auto r = c.request("POST", "/processes/" + kind + "/execution", body_key.first);
+        ASSERT_EQ(r.status, 201) << kind << ": " << r.body;
+        ids.push_back(json::parse(r.body)["jobID"]);
+    }
+    for (std::size_t k = 0; k < kinds.size(); ++k) {
+        auto s = wait_status(c, ids[k], {"successful", "failed", "dismissed"}, std::chrono::seconds(300));
+        ASSERT_EQ(s["status"], "successful") << kinds[k].first << ": " << s.dump();
+        auto r = c.get("/jobs/" + ids[k] + "/results");
+        ASSERT_EQ(r.status, 200) << kinds[k].first;
+        const json result = json::parse(r.body);
+        EXPECT_TRUE(result.contains(kinds[k].second.second)) << kinds[k].first << ": " << r.body.substr(0, 300);
+        EXPECT_TRUE(result.contains("provenance")) << kinds[k].first;
+    }
+}
+
+// A sweep is a parent job whose children run on the same pool.
 TEST(RealRunner, SweepRunsChildrenOnThePoolAndDismissReachesThem) {
     TempDir dir;
     ServerProcess server(dir.str(), {"--workers", "2"}, demcal::test::real_runner());
     auto c = server.client();
-    const json processes = json::parse(c.get("/processes").body);
-    bool has_sweep = false;
-    for (const auto& p : processes["processes"]) has_sweep = has_sweep || p["id"] == "sweep";
-    if (!has_sweep) GTEST_SKIP() << "the sweep scene is not registered yet";
 
     const std::string body =
         R"({"inputs":{"fidelity":"fast","geometry":"chain","dp_nratio_values":[0.1,0.3],"include_zero":true}})";
