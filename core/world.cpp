@@ -377,11 +377,11 @@ void World::step(const RunContext& ctx) {
         e_initial_ = energy().balance();
         e_initial_set_ = true;
     }
-    integrate();
+    integrate(ctx.threads);
     detect();
     contact_forces(ctx.threads);
     boundary_forces();
-    damping();
+    damping(ctx.threads);
     measure(ctx);
 }
 
@@ -392,7 +392,7 @@ void World::run(std::uint64_t n, const RunContext& ctx) {
     }
 }
 
-void World::integrate() {
+void World::integrate(int threads) {
     Bodies& b = bodies_;
     const double dt = dt_;
     const double t_half = time_ + 0.5 * dt;
@@ -418,6 +418,9 @@ void World::integrate() {
     const bool periodic = settings_.periodic_x.has_value();
     const double lo = periodic ? settings_.periodic_x->first : 0.0;
     const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
+    (void)threads;
+    // Per body and independent; the max is order-free, so any thread count gives the same bits.
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : max_d2) if (n >= parallel_min)
     for (std::size_t i = 0; i < n; ++i) {
         const std::uint8_t fixed = b.fixed[i];
         if (!(fixed & dof_x)) b.vx[i] += dt * (b.fx[i] + b.dfx[i]) * b.inv_mass[i];
@@ -616,10 +619,12 @@ void World::boundary_forces() {
     }
 }
 
-void World::damping() {
+void World::damping(int threads) {
     Bodies& b = bodies_;
     const std::size_t n = b.size();
     const double dt = dt_;
+    (void)threads;
+#pragma omp parallel for num_threads(threads) schedule(static) if (n >= parallel_min)
     for (std::size_t i = 0; i < n; ++i) {
         const double alpha = b.local_damping[i];
         if (alpha == 0.0) {

@@ -174,11 +174,11 @@ public:
 
 private:
     // stages
-    void integrate();
+    void integrate(int threads);
     void detect();
     void contact_forces(int threads);
     void boundary_forces();
-    void damping();
+    void damping(int threads);
     void measure(const RunContext& ctx);
 
     void rebuild();
