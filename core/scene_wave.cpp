@@ -64,20 +64,7 @@ WaveModel build_chain(const WaveDef& d) {
 }
 
 WaveModel build_packing(const WaveDef& d, const RunContext& ctx) {
-    SpecimenDef sd;
-    sd.width = d.width;
-    sd.height = d.length;
-    sd.d_min = d.d_min;
-    sd.d_max = d.d_max;
-    sd.porosity = d.porosity;
-    sd.density = d.density;
-    sd.density_is_bulk = d.density_is_bulk;
-    sd.confining_stress = d.confining_stress > 0.0 ? d.confining_stress : 0.1e6;
-    sd.periodic_x = d.geometry == WaveGeometry::strip;
-    sd.model = d.model;
-    // The specimen does not depend on the dashpots: one specimen serves a whole dp_nratio sweep.
-    sd.model.linear.dp_nratio = sd.model.linear.dp_sratio = 0.0;
-    sd.seed = d.seed;
+    const SpecimenDef sd = wave_specimen(d);
     const TimedSpecimen ts = generate_specimen_timed(sd, ctx);
     const Specimen& spec = ts.specimen;
 
@@ -187,6 +174,24 @@ double tau_n_per_unit_beta(const World& w) {
 }
 
 }  // namespace
+
+SpecimenDef wave_specimen(const WaveDef& d) {
+    SpecimenDef sd;
+    sd.width = d.width;
+    sd.height = d.length;
+    sd.d_min = d.d_min;
+    sd.d_max = d.d_max;
+    sd.porosity = d.porosity;
+    sd.density = d.density;
+    sd.density_is_bulk = d.density_is_bulk;
+    sd.confining_stress = d.confining_stress > 0.0 ? d.confining_stress : 0.1e6;
+    sd.periodic_x = d.geometry == WaveGeometry::strip;
+    sd.model = d.model;
+    // The specimen does not depend on the dashpots: one specimen serves a whole dp_nratio sweep.
+    sd.model.linear.dp_nratio = sd.model.linear.dp_sratio = 0.0;
+    sd.seed = d.seed;
+    return sd;
+}
 
 WaveDef wave_preset(Fidelity f) {
     WaveDef d;

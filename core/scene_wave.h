@@ -27,6 +27,7 @@
 #include "core/fidelity.h"
 #include "core/paper_formulas.h"
 #include "core/run_context.h"
+#include "core/specimen.h"
 
 namespace demcal {
 
@@ -73,6 +74,9 @@ struct WaveDef {
 // Applies a fidelity preset (geometry, size, particle size); the JSON layer applies it first and
 // the user's explicit keys after it.
 WaveDef wave_preset(Fidelity f);
+
+// The packing genesis makes for a strip or block (the sides periodic for a strip).
+SpecimenDef wave_specimen(const WaveDef& d);
 
 struct GaugeHistory {
     std::string name;                  // "L1".., "S1"..

@@ -13,6 +13,9 @@ namespace {
 // Below this many items a parallel region costs more than it saves (thread wake-up is a few
 // microseconds); the result is bit-identical either way.
 constexpr std::size_t parallel_min = 1024;
+// The Verlet and local-damping loops do a few flops per body: on this machine a parallel region
+// for the 1 646-disk UCS specimen made it slower (60 s -> 81 s on 2 threads, bench_scenes).
+constexpr std::size_t parallel_min_bodies = 16384;
 }  // namespace
 
 double TimeFunction::value(double time) const {
@@ -420,7 +423,7 @@ void World::integrate(int threads) {
     const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
     (void)threads;
     // Per body and independent; the max is order-free, so any thread count gives the same bits.
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : max_d2) if (n >= parallel_min)
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : max_d2) if (n >= parallel_min_bodies)
     for (std::size_t i = 0; i < n; ++i) {
         const std::uint8_t fixed = b.fixed[i];
         if (!(fixed & dof_x)) b.vx[i] += dt * (b.fx[i] + b.dfx[i]) * b.inv_mass[i];
@@ -461,8 +464,15 @@ void World::contact_forces(int threads) {
     ContactState* states = contacts_.state.data();
     const bool periodic = settings_.periodic_x.has_value();
     const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
+    const std::size_t nb = b.size();
+    const std::uint32_t* off = gather_offset_.data();
+    const std::uint32_t* g = gather_.data();
     (void)threads;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : broke) if (nc >= parallel_min)
+    // One parallel region for both loops: on small models (the UCS specimen) the threads' start
+    // and join, not the work, was a quarter of the step. The barrier between the loops stays.
+#pragma omp parallel num_threads(threads) if (nc >= parallel_min)
+    {
+#pragma omp for schedule(static) reduction(+ : broke)
     for (std::size_t c = 0; c < nc; ++c) {
         const std::uint32_t i = key_first(keys[c]), j = key_second(keys[c]);
         double dx = b.x[j] - b.x[i];
@@ -501,11 +511,8 @@ void World::contact_forces(int threads) {
         if (r.broke) ++broke;
     }
 
-    const std::size_t n = b.size();
-    const std::uint32_t* off = gather_offset_.data();
-    const std::uint32_t* g = gather_.data();
-#pragma omp parallel for num_threads(threads) schedule(static) if (n >= parallel_min)
-    for (std::size_t i = 0; i < n; ++i) {
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < nb; ++i) {
         double fx = 0.0, fy = 0.0, tq = 0.0;
         for (std::uint32_t e = off[i]; e < off[i + 1]; ++e) {
             const std::uint32_t c = g[e] >> 1;
@@ -523,6 +530,7 @@ void World::contact_forces(int threads) {
         b.fy[i] = fy;
         b.torque[i] = tq;
     }
+    }  // omp parallel
     if (broke > 0) bonds_broke_ = true;
 }
 
@@ -624,7 +632,7 @@ void World::damping(int threads) {
     const std::size_t n = b.size();
     const double dt = dt_;
     (void)threads;
-#pragma omp parallel for num_threads(threads) schedule(static) if (n >= parallel_min)
+#pragma omp parallel for num_threads(threads) schedule(static) if (n >= parallel_min_bodies)
     for (std::size_t i = 0; i < n; ++i) {
         const double alpha = b.local_damping[i];
         if (alpha == 0.0) {

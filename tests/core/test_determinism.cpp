@@ -55,6 +55,26 @@ TEST(Determinism, OneAndTwoThreadsAreBitIdentical) {
     EXPECT_EQ(a.bond_counts().broken_tension, b.bond_counts().broken_tension);
 }
 
+TEST(Determinism, LargeModelUsesEveryParallelLoopAndStaysBitIdentical) {
+    // 17 000 disks: above the threshold at which the per-body loops (Verlet, local damping) run
+    // in parallel too, with local damping on so its loop does work.
+    auto run = [](int threads) {
+        CustomDef d = bonded_lattice(130, 130, 1e-3, 1e-4, 5e-2, 7);
+        d.model.linear.dp_nratio = 0.2;
+        World w = build_world(d);
+        for (std::size_t i = 0; i < w.bodies().size(); ++i) w.bodies().local_damping[i] = 0.3;
+        RunContext ctx;
+        ctx.threads = threads;
+        w.run(60, ctx);
+        return w;
+    };
+    const World a = run(1);
+    const World b = run(2);
+    ASSERT_GT(a.bodies().size(), 16384u);
+    EXPECT_EQ(state_hash(a), state_hash(b));
+    EXPECT_GT(a.energy().local_damping, 0.0);
+}
+
 TEST(Determinism, SmallBondedRunReproducesRecordedHash) {
     const World w = run_small(1);
     EXPECT_GT(w.bond_counts().broken_tension + w.bond_counts().broken_shear, 0u);

@@ -133,12 +133,9 @@ TEST(WavePresets, PaperIsTheBlockAtAParticleSizeThisMachineRuns) {
     EXPECT_TRUE(p.gauges.empty());
     EXPECT_EQ(p.transverse_gauges, 6);
     EXPECT_NO_THROW(validate(p));
-    SpecimenDef sd;
-    sd.width = p.width;
-    sd.height = p.length;
-    sd.d_min = p.d_min;
-    sd.d_max = p.d_max;
-    sd.porosity = p.porosity;
+    const SpecimenDef sd = wave_specimen(p);
+    EXPECT_FALSE(sd.periodic_x);
+    EXPECT_TRUE(wave_specimen(wave_preset(Fidelity::standard)).periodic_x);
     const std::size_t n = estimate_particle_count(sd);
     EXPECT_GT(n, 5000u);
     EXPECT_LT(n, 12000u);
