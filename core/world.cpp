@@ -13,8 +13,9 @@ namespace {
 // Below this many items a parallel region costs more than it saves (thread wake-up is a few
 // microseconds); the result is bit-identical either way.
 constexpr std::size_t parallel_min = 1024;
-// The Verlet and local-damping loops do a few flops per body: on this machine a parallel region
-// for the 1 646-disk UCS specimen made it slower (60 s -> 81 s on 2 threads, bench_scenes).
+// The Verlet and local-damping loops do a few flops per body, less than a parallel region's
+// start and join for a few thousand disks (perf: a quarter of the 1 646-disk UCS step went to
+// libgomp on 2 threads); they pay off on the large packings of bench_engine.
 constexpr std::size_t parallel_min_bodies = 16384;
 }  // namespace
 

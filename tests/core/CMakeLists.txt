@@ -8,6 +8,7 @@ demcal_add_test(test_core_engine SOURCES
   test_wave_chain.cpp
   test_sweep_calibrate.cpp
   test_extremes.cpp
+  test_contact_list.cpp
   LIBS demcal_core)
 demcal_add_test(test_core_analysis SOURCES
   test_paper_formulas.cpp
