@@ -73,8 +73,7 @@ WaveModel build_packing(const WaveDef& d, const RunContext& ctx) {
     s.timestep = d.timestep;
     s.timestep_safety = d.timestep_safety;
     if (sd.periodic_x) s.periodic_x = std::make_pair(spec.box_x_min, spec.box_x_max);
-    WaveModel m{world_from_specimen(spec, s), {}, {}, spec.box_x_min, spec.box_x_max, 0.0, 0.0,
-                ts.cached ? 0.0 : ts.wall_time_s};
+    WaveModel m{world_from_specimen(spec, s), {}, {}, spec.box_x_min, spec.box_x_max, 0.0, 0.0, ts.wall_time_s};
     m.world.set_model(d.model);  // mix the dashpots in, keeping bonds and forces
     const Bodies& b = m.world.bodies();
     double lo = 1e300, hi = -1e300;

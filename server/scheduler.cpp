@@ -72,8 +72,9 @@ void Scheduler::advance(const std::string& parent_id) {
     const bool mid_batch = outstanding > 0 || results.size() < kids.size();
 
     io::Plan plan;
+    json params;
     try {
-        const json params = json::parse(parent->inputs);
+        params = json::parse(parent->inputs);
         plan = io::plan(parent->process_id, params, results);
     } catch (const std::exception& e) {
         if (mid_batch) {
@@ -101,7 +102,7 @@ void Scheduler::advance(const std::string& parent_id) {
         // reproduced from its result alone; its cost is spread over children on the pool, so
         // it states the children and the start instead of threads and one wall time.
         json result = *plan.result;
-        json prov = io::provenance(parent->process_id, io::resolved_params(parent->process_id, json::parse(parent->inputs)), 0, 0.0);
+        json prov = io::provenance(parent->process_id, io::resolved_params(parent->process_id, params), 0, 0.0);
         prov.erase("threads");
         prov.erase("wall_time_s");
         prov["children"] = total;
