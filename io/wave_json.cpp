@@ -301,6 +301,8 @@ json wave_result_to_json(const WaveResult& r, const WaveOutput& out) {
                                      {"normal_energy_share", r.theory.normal_energy_share},
                                      {"tau_n_per_dp_nratio_s", r.theory.kv_tau_n_per_unit_dp_nratio_s}}},
                    {"kv_eta_energy_pairs", r.theory.kv_eta_energy_pairs},
+                   {"kv_eta_energy_at_gauges", opt(r.theory.kv_eta_energy_at_gauges)},
+                   {"kv_eta_energy_at_gauges_pairs", r.theory.kv_eta_energy_at_gauges_pairs},
                    {"chain_exact_eta_energy", opt(r.theory.chain_eta_energy)},
                    {"chain_exact_eta_energy_pairs", r.theory.chain_eta_energy_pairs},
                    {"beta_chain", r.theory.beta_chain}};

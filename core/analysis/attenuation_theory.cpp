@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <numbers>
 
@@ -157,6 +158,29 @@ double predicted_eta_pulse(const std::function<double(double omega)>& alpha_of_o
         total += gauss_panel(spectrum_shape_x, a, b);
     }
     if (std::isnan(weighted)) return nan_value;
+    return 1.0 - weighted / total;
+}
+
+double predicted_eta_recorded(const std::function<double(double omega)>& alpha_of_omega,
+                              const std::vector<double>& v, double dt, double dx, double omega_max, int points) {
+    if (v.empty() || !(dt > 0.0) || !(omega_max > 0.0) || points < 1 || !std::isfinite(dx)) return nan_value;
+    const double top = std::min(omega_max, pi / dt);
+    double weighted = 0.0, total = 0.0;
+    for (int j = 0; j < points; ++j) {
+        const double omega = top * (j + 0.5) / points;  // midpoints: omega = 0 (the mean) carries no loss
+        // V(omega) = sum_k v_k exp(-i omega k dt), by the rotation recurrence (one complex product
+        // per sample; the rounding drift over 10^5 samples is ~1e-11, far below what is compared)
+        const std::complex<double> step = std::polar(1.0, -omega * dt);
+        std::complex<double> z{1.0, 0.0}, sum{0.0, 0.0};
+        for (double x : v) {
+            sum += x * z;
+            z *= step;
+        }
+        const double power = std::norm(sum);
+        weighted += power * std::exp(-2.0 * alpha_of_omega(omega) * dx);
+        total += power;
+    }
+    if (std::isnan(weighted) || !(total > 0.0)) return nan_value;
     return 1.0 - weighted / total;
 }
 

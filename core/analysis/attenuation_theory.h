@@ -20,6 +20,7 @@
 
 #include <complex>
 #include <functional>
+#include <vector>
 
 namespace demcal {
 
@@ -104,6 +105,18 @@ double pulse_energy_fraction_below(double f_cut, double f);
 // NaN anywhere on the quadrature grid.
 double predicted_eta_pulse(const std::function<double(double omega)>& alpha_of_omega,
                            double f_pulse, double dx);
+
+// The same energy attenuation over dx [m] for a pulse whose spectrum is that of a recorded
+// velocity history v (samples every dt [s]) instead of the source's:
+//   eta = 1 - sum_j |V(omega_j)|^2 exp(-2 alpha(omega_j) dx) / sum_j |V(omega_j)|^2,
+// V the discrete-time Fourier transform of v on a uniform grid of `points` frequencies in
+// (0, omega_max] [rad/s] (omega_max is capped at the Nyquist frequency pi/dt). Why: a loss
+// alpha ~ omega^2 weights the high frequencies, and a pulse that has lost them on its way (to
+// scattering, or to the dashpots themselves) loses less between two gauges than the source
+// spectrum predicts. NaN for an empty or all-zero history, dt <= 0 or a NaN alpha.
+double predicted_eta_recorded(const std::function<double(double omega)>& alpha_of_omega,
+                              const std::vector<double>& v, double dt, double dx, double omega_max,
+                              int points = 300);
 
 // The damped timestep factor sqrt(1+b^2) - b lives with the contact model:
 // dashpot_timestep_factor() in core/contact_model.h.

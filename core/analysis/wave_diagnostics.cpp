@@ -110,6 +110,22 @@ WaveTheory theory(const WaveDef& d, const WaveRecord& rec, double c) {
         return out;
     };
     t.kv_eta_energy_pairs = pair_predictions(kv);
+    // The same estimator on the spectrum each pair's first gauge recorded. A loss ~ omega^2 is
+    // weighted by the high frequencies, and where the pulse is short against the packing's
+    // heterogeneity (high f, or density scaling: C ~ 1/sqrt(s) shortens the wavelength) it loses
+    // them on the way, to scattering and to the dashpots themselves: the source spectrum then
+    // over-predicts the loss between the gauges (issue 17: density scale 16 on the fast strip at
+    // 400 Hz, <omega^2> at L7 is 20 % (dp_nratio 0) to 35 % (0.5) below the source's). The
+    // 1 - cos pulse keeps < 1e-6 of its energy above 8 f, the grid's top.
+    const double omega_top = 2.0 * pi * 8.0 * d.frequency;
+    std::vector<double> at_gauges;
+    for (std::size_t k = 0; k + 1 < positions.size() && k + 1 < rec.l_gauges; ++k)
+        at_gauges.push_back(predicted_eta_recorded(kv, rec.gauges[k].v_long, rec.sample_interval_s,
+                                                   positions[k + 1] - positions[k], omega_top));
+    if (!at_gauges.empty() && std::all_of(at_gauges.begin(), at_gauges.end(), [](double x) { return std::isfinite(x); })) {
+        t.kv_eta_energy_at_gauges = mean(at_gauges);
+        t.kv_eta_energy_at_gauges_pairs = std::move(at_gauges);
+    }
     if (d.geometry == WaveGeometry::chain) {
         const double omega0 = std::sqrt(rec.kn_mean / rec.mass_mean), bc = t.beta_chain, dd = d.d_max;
         auto alpha = [=](double w) { return chain_alpha(w, omega0, bc, dd); };

@@ -115,6 +115,12 @@ struct WaveTheory {
     // 1 - I(x_k+1) / I(x_k), I(x) = int |V(w)|^2 exp(-2 alpha(w) x) dw.
     std::vector<double> kv_eta_energy_pairs;
     std::vector<double> chain_eta_energy_pairs;  // chain geometry only
+    // Per adjacent L pair, on the spectrum the pair's first gauge recorded (predicted_eta_recorded):
+    // the pulse that passes the pair, with what scattering and the dashpots took on the way.
+    // Their mean is the estimator to hold the measured eta_energy_mean against. Empty / unset
+    // when a gauge recorded no motion.
+    std::vector<double> kv_eta_energy_at_gauges_pairs;
+    std::optional<double> kv_eta_energy_at_gauges;  // [-] mean of the pairs
     double beta_chain = 0.0;           // [-] dashpot ratio relative to the particle mass
     double normal_energy_share = 1.0;  // [-] share of the wave's contact strain energy in normal springs
     double kv_tau_n_per_unit_dp_nratio_s = 0.0;  // [s] tau_n / dp_nratio: the normal retardation

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "core/analysis/attenuation_theory.h"
 
@@ -221,6 +222,37 @@ TEST(Pulse, PredictedEtaOfTheChainApproachesKelvinVoigtForResolvedPulses) {
     EXPECT_GT(eta_chain, 0.0);
     EXPECT_NEAR(eta_chain, eta_kv, 1e-3 * eta_kv);
     EXPECT_TRUE(std::isnan(predicted_eta_pulse([](double) { return std::nan(""); }, 100.0, 1.0)));
+}
+
+// A sampled 1 - cos pulse of frequency f_rec [Hz] (v0 = 1), 2000 samples per pulse length, padded
+// with as many zeros (the quiet tail a gauge records after the pulse has passed).
+std::vector<double> sampled_pulse(double f_rec, double dt) {
+    std::vector<double> v;
+    for (double t = 0.0; t < 2.0 / f_rec; t += dt) v.push_back(pulse_velocity(t, f_rec, 1.0));
+    return v;
+}
+
+TEST(Pulse, PredictedEtaOnARecordedPulseReadsItsSpectrum) {
+    // The recorded pulse's DTFT is the continuous spectrum to O((f dt)^2) ~ 1e-7; the midpoint
+    // grid (300 points up to 8 f, ~37 per f across lobes 2 f wide) and the truncation at 8 f
+    // (< 1e-6 of the energy) keep the ratio within 1e-3 relative of the quadrature of
+    // predicted_eta_pulse, which is exact to 1e-6 (test above).
+    const double f = 100.0, c = 5400.0, dx = 1.0, tau = 2e-4;
+    const auto kv = [&](double w) { return kv_alpha(w, tau, c); };
+    const double top = 2.0 * pi * 8.0 * f;
+    const double dt = 1.0 / (2000.0 * f);
+    const double at_source = predicted_eta_pulse(kv, f, dx);
+    EXPECT_NEAR(predicted_eta_recorded(kv, sampled_pulse(f, dt), dt, dx, top), at_source, 1e-3 * at_source);
+    // A pulse that has lost its high frequencies on the way (here: one twice as long) loses a
+    // quarter as much to a loss ~ omega^2, and the recorded spectrum says so.
+    const double longer = predicted_eta_recorded(kv, sampled_pulse(0.5 * f, dt), dt, dx, top);
+    EXPECT_NEAR(longer, predicted_eta_pulse(kv, 0.5 * f, dx), 1e-3 * longer);
+    EXPECT_NEAR(longer / at_source, 0.25, 0.01);
+    // a frequency-independent loss scales every component alike
+    EXPECT_NEAR(predicted_eta_recorded([](double) { return 0.05; }, sampled_pulse(f, dt), dt, 2.0, top),
+                1.0 - std::exp(-0.2), 1e-14);
+    EXPECT_TRUE(std::isnan(predicted_eta_recorded(kv, std::vector<double>(100, 0.0), dt, dx, top)));
+    EXPECT_TRUE(std::isnan(predicted_eta_recorded(kv, {}, dt, dx, top)));
 }
 
 // ---- Timestep -----------------------------------------------------------------------------------

@@ -96,13 +96,19 @@ TEST(DensityScaleSlow, CpFallsAsOneOverRootSAndTheKnobIsWarned) {
 }
 
 // The criterion: the dashpots' share of eta (eta(0.5) - eta(0)) grows with s as the
-// Kelvin-Voigt estimator on the scaled masses says, within 10 %. NOT MET, so disabled with the
-// figures (run with --gtest_also_run_disabled_tests): on this strip the measured increment
-// grows x12.4 at s = 16 where Kelvin-Voigt predicts x14.1 (-12 %); s = 4 is within 10 %.
-TEST(DensityScaleSlow, DISABLED_DashpotIncrementFollowsKelvinVoigt) {
+// Kelvin-Voigt estimator on the scaled masses says, within 10 %. The estimator is the one on the
+// spectrum each gauge pair's first gauge recorded (theory.kv_eta_energy_at_gauges): uniform
+// density scaling is the unscaled model at frequency f sqrt(s) (time t / sqrt(s)), so at s = 16
+// the 400 Hz pulse is a 1600 Hz one, 35 disks per wavelength, and loses its high frequencies on
+// the way (<omega^2> at L7 20 % below the source's at dp_nratio 0, 35 % at 0.5). Against the
+// source spectrum (theory.kv_eta_energy) the same runs gave x10.5 measured against x14.1
+// predicted (-25 %); against the recorded spectra x10.5 against x11.4 (-7 %); s = 4: -1 %.
+TEST(DensityScaleSlow, DashpotIncrementFollowsKelvinVoigt) {
     auto increment = [](double s) { return scaled_run(s, 0.5).eta_energy_mean - scaled_run(s, 0.0).eta_energy_mean; };
     auto kv_increment = [](double s) {
-        return scaled_run(s, 0.5).theory.kv_eta_energy - scaled_run(s, 0.0).theory.kv_eta_energy;
+        const auto &a = scaled_run(s, 0.5).theory.kv_eta_energy_at_gauges, &z = scaled_run(s, 0.0).theory.kv_eta_energy_at_gauges;
+        EXPECT_TRUE(a && z) << "s = " << s;
+        return a && z ? *a - *z : 0.0;
     };
     for (double s : {4.0, 16.0}) {
         const double measured = increment(s) / increment(1.0), predicted = kv_increment(s) / kv_increment(1.0);
