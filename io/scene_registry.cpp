@@ -80,7 +80,7 @@ json resolve_calibrate(const json& p) { return calibrate_def_to_json(calibrate_d
 double cost_calibrate(const json& p) {
     const CalibrateDef d = calibrate_def_from_json(p);
     WaveDef w = d.wave;
-    w.model.linear.dp_nratio = d.beta_max;  // the most expensive run it may ask for
+    w.specimen.model.linear.dp_nratio = d.beta_max;  // the most expensive run it may ask for
     return d.max_runs * estimate_wave_cost(w);
 }
 

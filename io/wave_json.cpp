@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "core/error.h"
 #include "io/genesis_json.h"
@@ -36,6 +37,31 @@ ParamInfo wave_confining_stress() {
     return i;
 }
 
+const Param<SpecimenDef>& specimen_row(const std::string& name) {
+    const Param<SpecimenDef>* row = find_param(specimen_table(), name);
+    if (!row) throw std::logic_error("wave_json: no specimen row " + name);
+    return *row;
+}
+
+// The packing's rows: genesis's own (one definition of each), except where the wave model's
+// name or bounds differ: `length` is the specimen's height (the wave runs along the engine's y),
+// up to 10 km (a chain) and 1 km across, and the confinement may be 0.
+Table<SpecimenDef> wave_specimen_rows() {
+    using S = Rows<SpecimenDef>;
+    return {
+        S::number({"length", "m", Range{0.0, 1e4, true, false}, "model length along the propagation direction"},
+                  [](auto& s) -> auto& { return s.height; }),
+        S::number({"width", "m", Range{0.0, 1e3, true, false}, "model width across it (strip, block)"},
+                  [](auto& s) -> auto& { return s.width; }),
+        specimen_row("d_min"),
+        specimen_row("d_max"),
+        specimen_row("porosity"),
+        specimen_row("density"),
+        specimen_row("density_is_bulk"),
+        S::number(wave_confining_stress(), [](auto& s) -> auto& { return s.confining_stress; }),
+    };
+}
+
 // Bounds: models up to 10 km long (a chain), pulses up to 10 MHz (ultrasonic lab tests are
 // ~1 MHz), particle velocities up to 100 m/s (elastic waves in rock are << 1 m/s), wave speeds up
 // to 20 km/s (diamond's ~18 km/s), runs up to 100 s of simulated time.
@@ -51,18 +77,9 @@ Table<WaveDef> make_wave_def_table(bool with_dp_nratio) {
                                 [](auto& d) -> auto& { return d.fidelity; }, fidelity_names()),
             R::choice<WaveGeometry>({"geometry", "", std::nullopt, "chain (1D row), strip (periodic sides) or block (the paper's)"},
                                     [](auto& d) -> auto& { return d.geometry; }, geometry_names()),
-            R::number({"length", "m", Range{0.0, 1e4, true, false}, "model length along the propagation direction"},
-                      [](auto& d) -> auto& { return d.length; }),
-            R::number({"width", "m", Range{0.0, 1e3, true, false}, "model width across it (strip, block)"},
-                      [](auto& d) -> auto& { return d.width; }),
-            R::number(specimen_info("d_min"), [](auto& d) -> auto& { return d.d_min; }),
-            R::number(specimen_info("d_max"), [](auto& d) -> auto& { return d.d_max; }),
-            R::number(specimen_info("porosity"), [](auto& d) -> auto& { return d.porosity; }),
-            R::number(specimen_info("density"), [](auto& d) -> auto& { return d.density; }),
-            R::boolean(specimen_info("density_is_bulk"), [](auto& d) -> auto& { return d.density_is_bulk; }),
-            R::number(wave_confining_stress(), [](auto& d) -> auto& { return d.confining_stress; }),
         },
-        R::embed<ContactModelDef>(model, [](auto& d) -> auto& { return d.model; }),
+        R::embed<SpecimenDef>(wave_specimen_rows(), [](auto& d) -> auto& { return d.specimen; }),
+        R::embed<ContactModelDef>(model, [](auto& d) -> auto& { return d.specimen.model; }),
         {
             R::number({"frequency", "Hz", Range{0.0, 1e7, true, false}, "pulse frequency f (pulse length 1/f)"},
                       [](auto& d) -> auto& { return d.frequency; }),
@@ -112,8 +129,8 @@ Table<WaveDef> make_wave_def_table(bool with_dp_nratio) {
                       [](auto& d) -> auto& { return d.paper.beta_s; }),
             R::number({"paper_eta0", "-", Range{0.0, 1.0, false, true}, "eta_0 of Eq. 3.6 when no beta_n = 0 run is at hand"},
                       [](auto& d) -> auto& { return d.paper_eta0; }),
-            R::integer<std::uint64_t>(rows::seed(), [](auto& d) -> auto& { return d.seed; }),
         },
+        R::embed<SpecimenDef>({specimen_row("seed")}, [](auto& d) -> auto& { return d.specimen; }),
     });
 }
 

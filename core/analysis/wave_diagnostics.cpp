@@ -31,7 +31,7 @@ std::vector<double> l_positions(const WaveRecord& rec) {
 
 // Mean spacing of the L gauges [m] (the model length for fewer than two).
 double gauge_spacing(const WaveDef& d, const std::vector<double>& p) {
-    return p.size() >= 2 ? (p.back() - p.front()) / static_cast<double>(p.size() - 1) : d.length;
+    return p.size() >= 2 ? (p.back() - p.front()) / static_cast<double>(p.size() - 1) : d.specimen.height;
 }
 
 // The pulse's RMS angular frequency [rad/s] (physics.md §5.1).
@@ -79,7 +79,7 @@ void analyse_attenuation(const WaveDef& d, const WaveRecord& rec, WaveResult& re
 
 WaveTheory theory(const WaveDef& d, const WaveRecord& rec, double c) {
     WaveTheory t;
-    const double beta_n = d.model.linear.dp_nratio;
+    const double beta_n = d.specimen.model.linear.dp_nratio;
     const std::vector<double> positions = l_positions(rec);
     const double spacing = gauge_spacing(d, positions);
     const double om = omega_rms(d);
@@ -127,7 +127,7 @@ WaveTheory theory(const WaveDef& d, const WaveRecord& rec, double c) {
         t.kv_eta_energy_at_gauges_pairs = std::move(at_gauges);
     }
     if (d.geometry == WaveGeometry::chain) {
-        const double omega0 = std::sqrt(rec.kn_mean / rec.mass_mean), bc = t.beta_chain, dd = d.d_max;
+        const double omega0 = std::sqrt(rec.kn_mean / rec.mass_mean), bc = t.beta_chain, dd = d.specimen.d_max;
         auto alpha = [=](double w) { return chain_alpha(w, omega0, bc, dd); };
         t.chain_eta_energy = predicted_eta_pulse(alpha, d.frequency, spacing);
         t.chain_eta_energy_pairs = pair_predictions(alpha);
@@ -240,7 +240,7 @@ void negative_eta_warnings(const WaveResult& res, std::vector<std::string>& w) {
 void resolution_warnings(const WaveDef& d, const WaveResult& res, double c, double cp_boundary,
                          std::vector<std::string>& w) {
     const WaveDiagnostics& dg = res.diagnostics;
-    const double beta_n = d.model.linear.dp_nratio;
+    const double beta_n = d.specimen.model.linear.dp_nratio;
     if (dg.ambient_velocity_m_s > 0.02 * d.amplitude)
         w.push_back("the model was not at rest when the pulse started (gauge velocity " + num(dg.ambient_velocity_m_s) +
                     " m/s against a pulse of " + num(d.amplitude) +
@@ -276,12 +276,12 @@ void diagnose(const WaveDef& d, const WaveRecord& rec, WaveResult& res) {
     WaveDiagnostics& dg = res.diagnostics;
     const bool chain = d.geometry == WaveGeometry::chain;
     const double c = res.cp_m_s.value_or(rec.c_estimate_m_s);
-    const double d_mean = chain ? d.d_max : 0.5 * (d.d_min + d.d_max);
+    const double d_mean = chain ? d.specimen.d_max : 0.5 * (d.specimen.d_min + d.specimen.d_max);
     const double omega0 = rec.mass_mean > 0.0 ? std::sqrt(rec.kn_mean / rec.mass_mean) : 0.0;
     dg.particles_per_wavelength = c / (1.4 * d.frequency) / d_mean;  // 99 % of the energy below 1.4 f
-    dg.wavelength_over_length = c / d.frequency / d.length;
+    dg.wavelength_over_length = c / d.frequency / d.specimen.height;
     dg.cutoff_frequency_hz = omega0 / pi;
-    const double beta_n = d.model.linear.dp_nratio, beta_chain = res.theory.beta_chain;
+    const double beta_n = d.specimen.model.linear.dp_nratio, beta_chain = res.theory.beta_chain;
     dg.overdamped_beta_n = beta_n > 0.0 && beta_chain > 0.0 ? 0.5 * beta_n / beta_chain : 0.0;
     energy_diagnostics(rec, dg);
     const double z = (rec.boundary_cp_m_s - c) / (rec.boundary_cp_m_s + c);

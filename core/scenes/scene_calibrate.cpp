@@ -105,7 +105,7 @@ BracketingSolver replayed_solver(const CalibrateDef& d, const CalibrateResult& r
 // measured (and without a second C_s probe: that run measured C_s of this model).
 WaveDef next_run(const CalibrateDef& d, const WavePoint& zero, double beta_n) {
     WaveDef w = d.wave;
-    w.model.linear.dp_nratio = beta_n;
+    w.specimen.model.linear.dp_nratio = beta_n;
     if (!w.boundary_cp && zero.boundary_cp_m_s > 0.0) w.boundary_cp = zero.boundary_cp_m_s;
     w.measure_cs = false;
     return w;
@@ -117,7 +117,7 @@ CalibratePlan calibrate_step(const CalibrateDef& d, const std::vector<WavePoint>
     CalibrateResult r = result_so_far(d, done);
     if (done.empty()) {
         WaveDef w = d.wave;
-        w.model.linear.dp_nratio = 0.0;  // eta_0: what the model loses without normal dashpots
+        w.specimen.model.linear.dp_nratio = 0.0;  // eta_0: what the model loses without normal dashpots
         return {w, std::move(r)};
     }
     const WavePoint& zero = done.front();

@@ -11,7 +11,7 @@ namespace demcal {
 
 WavePoint wave_point(const WaveDef& def, const WaveResult& r) {
     WavePoint p;
-    p.dp_nratio = def.model.linear.dp_nratio;
+    p.dp_nratio = def.specimen.model.linear.dp_nratio;
     p.eta_peak = r.eta_peak_mean;
     p.eta_energy = r.eta_energy_mean;
     p.cp_m_s = r.cp_m_s.value_or(0.0);
@@ -62,7 +62,7 @@ std::vector<double> sweep_values(const SweepDef& d) {
 
 WaveDef sweep_point(const SweepDef& d, double dp_nratio, std::optional<double> boundary_cp) {
     WaveDef w = d.wave;
-    w.model.linear.dp_nratio = dp_nratio;
+    w.specimen.model.linear.dp_nratio = dp_nratio;
     if (!w.boundary_cp && boundary_cp && *boundary_cp > 0.0) w.boundary_cp = boundary_cp;
     return w;
 }

@@ -46,22 +46,22 @@ struct WaveModel {
 
 WaveModel build_chain(const WaveDef& d) {
     WorldSettings s;
-    s.model = d.model;
+    s.model = d.specimen.model;
     s.timestep = d.timestep;
     s.timestep_safety = d.timestep_safety;
-    WaveModel m{World(s), {}, {}, 0.0, 0.0, 0.0, d.d_max, 0.0, 0.0};
-    const double r = 0.5 * d.d_max;
-    const auto n = static_cast<std::size_t>(std::llround(d.length / d.d_max));
+    WaveModel m{World(s), {}, {}, 0.0, 0.0, 0.0, d.specimen.d_max, 0.0, 0.0};
+    const double r = 0.5 * d.specimen.d_max;
+    const auto n = static_cast<std::size_t>(std::llround(d.specimen.height / d.specimen.d_max));
     Bodies& b = m.world.bodies();
     b.reserve(n);
-    for (std::size_t i = 0; i < n; ++i) b.add(0.0, r + static_cast<double>(i) * d.d_max, r, d.density);
+    for (std::size_t i = 0; i < n; ++i) b.add(0.0, r + static_cast<double>(i) * d.specimen.d_max, r, d.specimen.density);
     m.world.refresh();
-    if (d.model.kind == ContactModelKind::linearpbond) m.world.install_bonds(1e-9 * r, d.seed);
+    if (d.specimen.model.kind == ContactModelKind::linearpbond) m.world.install_bonds(1e-9 * r, d.specimen.seed);
     m.source = {0};
     m.far_end = {static_cast<std::uint32_t>(n - 1)};
     m.x_min = -r;
     m.x_max = r;
-    m.area = d.d_max * d.d_max * static_cast<double>(n);  // bar equivalence: rho = m / (2R)^2
+    m.area = d.specimen.d_max * d.specimen.d_max * static_cast<double>(n);  // bar equivalence: rho = m / (2R)^2
     return m;
 }
 
@@ -71,13 +71,13 @@ WaveModel build_packing(const WaveDef& d, const RunContext& ctx) {
     const Specimen& spec = ts.specimen;
 
     WorldSettings s;
-    s.model = d.model;
+    s.model = d.specimen.model;
     s.timestep = d.timestep;
     s.timestep_safety = d.timestep_safety;
     if (sd.periodic_x) s.periodic_x = std::make_pair(spec.box_x_min, spec.box_x_max);
     WaveModel m{world_from_specimen(spec, s), {}, {}, spec.box_x_min, spec.box_x_max, 0.0,
                 spec.box_x_max - spec.box_x_min, 0.0, ts.wall_time_s};
-    m.world.set_model(d.model);  // mix the dashpots in, keeping bonds and forces
+    m.world.set_model(d.specimen.model);  // mix the dashpots in, keeping bonds and forces
     const Bodies& b = m.world.bodies();
     double lo = 1e300, hi = -1e300;
     for (std::size_t i = 0; i < b.size(); ++i) {
@@ -86,8 +86,8 @@ WaveModel build_packing(const WaveDef& d, const RunContext& ctx) {
     }
     // The boundary layers: disks whose lower (upper) edge lies within half a diameter of the end.
     for (std::uint32_t i = 0; i < b.size(); ++i) {
-        if (b.y[i] - b.radius[i] < lo + 0.5 * d.d_max) m.source.push_back(i);
-        if (b.y[i] + b.radius[i] > hi - 0.5 * d.d_max) m.far_end.push_back(i);
+        if (b.y[i] - b.radius[i] < lo + 0.5 * d.specimen.d_max) m.source.push_back(i);
+        if (b.y[i] + b.radius[i] > hi - 0.5 * d.specimen.d_max) m.far_end.push_back(i);
     }
     m.y0 = lo;
     m.area = (spec.box_x_max - spec.box_x_min) * (hi - lo);
@@ -178,20 +178,11 @@ double tau_n_per_unit_beta(const World& w) {
 }  // namespace
 
 SpecimenDef wave_specimen(const WaveDef& d) {
-    SpecimenDef sd;
-    sd.width = d.width;
-    sd.height = d.length;
-    sd.d_min = d.d_min;
-    sd.d_max = d.d_max;
-    sd.porosity = d.porosity;
-    sd.density = d.density;
-    sd.density_is_bulk = d.density_is_bulk;
-    sd.confining_stress = d.confining_stress > 0.0 ? d.confining_stress : 0.1e6;
+    SpecimenDef sd = d.specimen;
+    sd.confining_stress = d.specimen.confining_stress > 0.0 ? d.specimen.confining_stress : 0.1e6;
     sd.periodic_x = d.geometry == WaveGeometry::strip;
-    sd.model = d.model;
     // The specimen does not depend on the dashpots: one specimen serves a whole dp_nratio sweep.
     sd.model.linear.dp_nratio = sd.model.linear.dp_sratio = 0.0;
-    sd.seed = d.seed;
     return sd;
 }
 
@@ -201,15 +192,15 @@ WaveDef wave_preset(Fidelity f) {
     switch (f) {
         case Fidelity::fast:
             d.geometry = WaveGeometry::strip;
-            d.width = 0.6;
-            d.d_min = 0.06;
-            d.d_max = 0.10;
+            d.specimen.width = 0.6;
+            d.specimen.d_min = 0.06;
+            d.specimen.d_max = 0.10;
             break;
         case Fidelity::standard:
             d.geometry = WaveGeometry::strip;
-            d.width = 0.5;
-            d.d_min = 0.03;
-            d.d_max = 0.05;
+            d.specimen.width = 0.5;
+            d.specimen.d_min = 0.03;
+            d.specimen.d_max = 0.05;
             break;
         case Fidelity::paper:
             // The paper's 8 m x 6 m block. Its specimen-size disks (D <= 2.49 mm) would be over
@@ -217,33 +208,33 @@ WaveDef wave_preset(Fidelity f) {
             // about 600 disks per wavelength. (The 30-50 mm disks of `standard` make a 31 000-disk
             // block whose genesis alone took over 30 minutes here.)
             d.geometry = WaveGeometry::block;
-            d.width = 6.0;
-            d.d_min = 0.06;
-            d.d_max = 0.10;
+            d.specimen.width = 6.0;
+            d.specimen.d_min = 0.06;
+            d.specimen.d_max = 0.10;
             break;
     }
-    d.model.linear.dp_nratio = 0.5;
-    d.model.linear.dp_sratio = 0.5;
+    d.specimen.model.linear.dp_nratio = 0.5;
+    d.specimen.model.linear.dp_sratio = 0.5;
     return d;
 }
 
 double estimate_wave_cost(const WaveDef& d) {
     const bool chain = d.geometry == WaveGeometry::chain;
-    const double r_mean = 0.25 * (d.d_min + d.d_max);
-    const double particles = chain ? d.length / d.d_max
-                                   : (1.0 - d.porosity) * d.width * d.length / (pi * r_mean * r_mean);
+    const double r_mean = 0.25 * (d.specimen.d_min + d.specimen.d_max);
+    const double particles = chain ? d.specimen.height / d.specimen.d_max
+                                   : (1.0 - d.specimen.porosity) * d.specimen.width * d.specimen.height / (pi * r_mean * r_mean);
     // The smallest disks set the step; five bonded neighbours is a typical upper coordination
     // of a genesis packing (4-6), and within 10 % of the measured step of the fast strip.
     constexpr int coordination = 5;
     const double dt = d.timestep.value_or(d.timestep_safety * std::sqrt(d.density_scale) *
-                                          estimate_critical_timestep(d.model, 0.5 * (chain ? d.d_max : d.d_min),
-                                                                     d.density, coordination));
+                                          estimate_critical_timestep(d.specimen.model, 0.5 * (chain ? d.specimen.d_max : d.specimen.d_min),
+                                                                     d.specimen.density, coordination));
     // C from one contact's stiffness (linear + bond in parallel) over the bulk density: the
     // affine bound the scene also starts from (within ~10 % of the measured C_p of the strips).
-    const double rho = d.density_scale * (chain ? d.density * pi / 4.0 : d.density * (1.0 - d.porosity));
-    const double k = d.model.linear.emod + (d.model.kind == ContactModelKind::linearpbond ? d.model.bond.pb_emod : 0.0);
-    const double transit = d.length / std::sqrt(k / rho);
-    const double settle = d.confining_stress > 0.0 && !chain ? 6.0 * transit : 0.0;
+    const double rho = d.density_scale * (chain ? d.specimen.density * pi / 4.0 : d.specimen.density * (1.0 - d.specimen.porosity));
+    const double k = d.specimen.model.linear.emod + (d.specimen.model.kind == ContactModelKind::linearpbond ? d.specimen.model.bond.pb_emod : 0.0);
+    const double transit = d.specimen.height / std::sqrt(k / rho);
+    const double settle = d.specimen.confining_stress > 0.0 && !chain ? 6.0 * transit : 0.0;
     const double pulse = d.duration > 0.0 ? d.duration : 1.0 / d.frequency + 1.5 * transit;
     const double t10 = std::asin(std::sqrt(0.1)) / (pi * d.frequency);
     const double p_probe = d.boundary_cp || chain ? 0.0 : settle + t10 + 1.3 * transit;
@@ -255,23 +246,23 @@ double estimate_wave_cost(const WaveDef& d) {
 }
 
 void validate(const WaveDef& d) {
-    validate_model(d.model, "");
-    require(d.model.kind == ContactModelKind::linearpbond, "/model", "the wave test needs a bonded model");
-    require(std::isfinite(d.length) && d.length > 0.0, "/length", "must be > 0 (got " + num(d.length) + ")");
+    validate_model(d.specimen.model, "");
+    require(d.specimen.model.kind == ContactModelKind::linearpbond, "/model", "the wave test needs a bonded model");
+    require(std::isfinite(d.specimen.height) && d.specimen.height > 0.0, "/length", "must be > 0 (got " + num(d.specimen.height) + ")");
     if (d.geometry != WaveGeometry::chain)
-        require(std::isfinite(d.width) && d.width > 0.0, "/width", "must be > 0 (got " + num(d.width) + ")");
-    require(std::isfinite(d.d_max) && d.d_max > 0.0, "/d_max", "must be > 0 (got " + num(d.d_max) + ")");
-    require(std::isfinite(d.d_min) && d.d_min > 0.0 && d.d_min <= d.d_max, "/d_min",
-            "must be in (0, d_max] (got " + num(d.d_min) + ")");
-    require(d.length >= 4.0 * d.d_max, "/length", "must hold at least 4 disks of d_max");
+        require(std::isfinite(d.specimen.width) && d.specimen.width > 0.0, "/width", "must be > 0 (got " + num(d.specimen.width) + ")");
+    require(std::isfinite(d.specimen.d_max) && d.specimen.d_max > 0.0, "/d_max", "must be > 0 (got " + num(d.specimen.d_max) + ")");
+    require(std::isfinite(d.specimen.d_min) && d.specimen.d_min > 0.0 && d.specimen.d_min <= d.specimen.d_max, "/d_min",
+            "must be in (0, d_max] (got " + num(d.specimen.d_min) + ")");
+    require(d.specimen.height >= 4.0 * d.specimen.d_max, "/length", "must hold at least 4 disks of d_max");
     if (d.geometry != WaveGeometry::chain)
-        require(d.width >= 3.0 * d.d_max, "/width", "must be at least 3 d_max (got " + num(d.width) + " m)");
+        require(d.specimen.width >= 3.0 * d.specimen.d_max, "/width", "must be at least 3 d_max (got " + num(d.specimen.width) + " m)");
     require(std::isfinite(d.frequency) && d.frequency > 0.0, "/frequency",
             "must be > 0 Hz (got " + num(d.frequency) + ")");
     require(std::isfinite(d.amplitude) && d.amplitude > 0.0, "/amplitude", "must be > 0 m/s");
-    require(std::isfinite(d.density) && d.density > 0.0, "/density", "must be > 0");
-    require(std::isfinite(d.porosity) && d.porosity > 0.0 && d.porosity < 1.0, "/porosity", "must be in (0, 1)");
-    require(std::isfinite(d.confining_stress) && d.confining_stress >= 0.0, "/confining_stress", "must be >= 0 Pa");
+    require(std::isfinite(d.specimen.density) && d.specimen.density > 0.0, "/density", "must be > 0");
+    require(std::isfinite(d.specimen.porosity) && d.specimen.porosity > 0.0 && d.specimen.porosity < 1.0, "/porosity", "must be in (0, 1)");
+    require(std::isfinite(d.specimen.confining_stress) && d.specimen.confining_stress >= 0.0, "/confining_stress", "must be >= 0 Pa");
     require(std::isfinite(d.local_damping) && d.local_damping >= 0.0 && d.local_damping < 1.0, "/local_damping",
             "must be in [0, 1) (got " + num(d.local_damping) + "); 0 is the paper's dynamic setting");
     require(std::isfinite(d.density_scale) && d.density_scale > 0.0 && d.density_scale <= 1e6, "/density_scale",
@@ -283,9 +274,9 @@ void validate(const WaveDef& d) {
     if (d.boundary_cp) require(*d.boundary_cp > 0.0, "/boundary_cp", "must be > 0 m/s");
     if (d.boundary_cs) require(*d.boundary_cs > 0.0, "/boundary_cs", "must be > 0 m/s");
     for (std::size_t k = 0; k < d.gauges.size(); ++k)
-        require(std::isfinite(d.gauges[k]) && d.gauges[k] > 0.0 && d.gauges[k] < d.length,
+        require(std::isfinite(d.gauges[k]) && d.gauges[k] > 0.0 && d.gauges[k] < d.specimen.height,
                 "/gauges/" + std::to_string(k),
-                "gauge at " + num(d.gauges[k]) + " m lies outside the model (0, " + num(d.length) + ") m");
+                "gauge at " + num(d.gauges[k]) + " m lies outside the model (0, " + num(d.specimen.height) + ") m");
     require(d.gauges.empty() || d.gauges.size() >= 2, "/gauges", "needs at least two gauges");
     require(d.transverse_gauges >= 0 && d.transverse_gauges <= 64, "/transverse_gauges", "must be in [0, 64]");
     require(d.gauge_radius >= 0.0, "/gauge_radius", "must be >= 0");
@@ -315,7 +306,7 @@ void scale_masses(const WaveDef& d, World& w) {
         b.inv_mass[i] = 1.0 / b.mass[i];
         b.inv_inertia[i] = 1.0 / b.inertia[i];
     }
-    w.set_model(d.model);
+    w.set_model(d.specimen.model);
 }
 
 // The model, its masses scaled when asked.
@@ -338,7 +329,7 @@ void attach_boundaries(const WaveDef& d, WaveModel& m, double rho, double cp_bou
     const Bodies& b = w.bodies();
     const Vec2 up{0.0, 1.0};
     const bool chain = d.geometry == WaveGeometry::chain;
-    const double confining = chain ? 0.0 : d.confining_stress;
+    const double confining = chain ? 0.0 : d.specimen.confining_stress;
     // Eq. 3.1 gives each boundary disk the length 2r. An irregular boundary layer's 2r do not
     // add up to the model's width, and the layer's total impedance then misses rho C W; a 5 %
     // miss reflects 2.5 % of the amplitude, which over a 1 m gauge spacing at 100 Hz shows up as
@@ -378,7 +369,7 @@ void attach_boundaries(const WaveDef& d, WaveModel& m, double rho, double cp_bou
 // the pulse from rest.
 void settle(const WaveDef& d, WaveModel& m, TimeFunction pulse, Dof source_dof, double transit,
             const RunContext& ctx) {
-    if (d.geometry == WaveGeometry::chain || !(d.confining_stress > 0.0)) return;
+    if (d.geometry == WaveGeometry::chain || !(d.specimen.confining_stress > 0.0)) return;
     World& w = m.world;
     Bodies& b = w.bodies();
     const auto steps = d.settle_steps > 0 ? static_cast<std::uint64_t>(d.settle_steps)
@@ -419,9 +410,9 @@ Gauges place_gauges(const WaveDef& d, const WaveModel& m) {
     const bool chain = d.geometry == WaveGeometry::chain;
     std::vector<double> positions = d.gauges;
     if (positions.empty())
-        for (int k = 1; k <= 7; ++k) positions.push_back(d.length * k / 8.0);
+        for (int k = 1; k <= 7; ++k) positions.push_back(d.specimen.height * k / 8.0);
     const double x_mid = 0.5 * (m.x_min + m.x_max);
-    const double radius = chain ? 0.25 * d.d_max : (d.gauge_radius > 0.0 ? d.gauge_radius : 1.5 * d.d_max);
+    const double radius = chain ? 0.25 * d.specimen.d_max : (d.gauge_radius > 0.0 ? d.gauge_radius : 1.5 * d.specimen.d_max);
     Gauges g;
     auto add = [&](const std::string& name, double along, double across) {
         const Vec2 p{x_mid + across, m.y0 + along};
@@ -440,7 +431,7 @@ Gauges place_gauges(const WaveDef& d, const WaveModel& m) {
     if (!chain) {
         const double span = m.x_max - m.x_min;
         for (int k = 0; k < d.transverse_gauges; ++k)
-            add(label("S", static_cast<std::size_t>(k) + 1), 0.5 * d.length, -0.5 * span + (k + 0.5) * span / d.transverse_gauges);
+            add(label("S", static_cast<std::size_t>(k) + 1), 0.5 * d.specimen.height, -0.5 * span + (k + 0.5) * span / d.transverse_gauges);
     }
     return g;
 }
@@ -490,7 +481,7 @@ enum class Pass { full, p_probe, s_probe };
 RunPlan plan_run(const WaveDef& d, const World& w, const Gauges& g, double c_est, double transit, Pass pass) {
     const auto& h = g.histories;
     const double spacing = g.l_count >= 2 ? (h[g.l_count - 1].position - h[0].position) / static_cast<double>(g.l_count - 1)
-                                          : d.length;
+                                          : d.specimen.height;
     // A probe run only needs the 10 % arrival to pass the last gauge.
     const double t10 = std::asin(std::sqrt(0.1)) / (pi * d.frequency);
     // A shear probe waits for a wave slower than C_p: C_s > 0.45 C_p in bonded disk packings.
@@ -565,8 +556,8 @@ WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx, Pass pass) {
     WaveModel m = build_model(d, ctx);
     World& w = m.world;
     WaveResult res;
-    res.dp_nratio = d.model.linear.dp_nratio;
-    res.dp_sratio = d.model.linear.dp_sratio;
+    res.dp_nratio = d.specimen.model.linear.dp_nratio;
+    res.dp_sratio = d.specimen.model.linear.dp_sratio;
     res.particles = w.bodies().size();
     res.genesis_wall_s = m.genesis_wall_s;
     // the physical bulk density; the waves feel the inertial one (density_scale times it)
@@ -583,10 +574,10 @@ WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx, Pass pass) {
     rec.bulk_density = res.bulk_density * d.density_scale;
     rec.width_m = m.width;
     // the source disks' centres sit half a disk in from the source face
-    rec.source_offset_m = chain ? 0.5 * d.d_max : 0.25 * (d.d_min + d.d_max);
+    rec.source_offset_m = chain ? 0.5 * d.specimen.d_max : 0.25 * (d.specimen.d_min + d.specimen.d_max);
     // Wave speed for the boundary: given, or the chain's exact long-wave speed, or the affine
     // estimate (run_wave reruns with the measured value).
-    rec.c_estimate_m_s = chain ? d.d_max * std::sqrt(means.kn / means.mass)
+    rec.c_estimate_m_s = chain ? d.specimen.d_max * std::sqrt(means.kn / means.mass)
                                : std::sqrt(affine_p_modulus(w, m.area) / rec.bulk_density);
     rec.boundary_cp_m_s = d.boundary_cp.value_or(rec.c_estimate_m_s);
     res.boundary_cp_m_s = rec.boundary_cp_m_s;
@@ -595,7 +586,7 @@ WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx, Pass pass) {
     const Dof source_dof = pass == Pass::s_probe ? dof_x : dof_y;
     attach_boundaries(d, m, rec.bulk_density, rec.boundary_cp_m_s,
                       d.boundary_cs.value_or(rec.boundary_cp_m_s / std::sqrt(3.0)), pulse, source_dof);
-    const double transit = d.length / rec.c_estimate_m_s;
+    const double transit = d.specimen.height / rec.c_estimate_m_s;
     settle(d, m, pulse, source_dof, transit, ctx);
     set_local_damping(d, w);
     Gauges gauges = place_gauges(d, m);
@@ -636,7 +627,7 @@ WaveResult run_wave(const WaveDef& d, const RunContext& ctx) {
     // every run on the same model (a sweep, a calibration) then gets the same boundary.
     // A chain's long-wave speed d sqrt(k/m) is exact, so it needs no probe.
     WaveDef elastic = d;
-    elastic.model.linear.dp_nratio = elastic.model.linear.dp_sratio = 0.0;
+    elastic.specimen.model.linear.dp_nratio = elastic.specimen.model.linear.dp_sratio = 0.0;
     WaveDef full = d;
     double genesis_s = 0.0;
     bool probe_missed = false;

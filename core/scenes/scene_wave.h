@@ -43,19 +43,27 @@ namespace demcal {
 enum class WaveGeometry { chain, strip, block };
 enum class WaveSource { velocity, stress };
 
+// The wave model's packing when no preset chose one: the `standard` strip, 8 m x 0.5 m, D 30-50 mm.
+inline SpecimenDef wave_specimen_defaults() {
+    SpecimenDef s;
+    s.width = 0.5;
+    s.height = 8.0;
+    s.d_min = 0.03;
+    s.d_max = 0.05;
+    return s;
+}
+
 struct WaveDef {
     Fidelity fidelity = Fidelity::standard;
     WaveGeometry geometry = WaveGeometry::strip;
-    double length = 8.0;               // [m] along the propagation direction
-    double width = 0.5;                // [m] across it (strip, block); a chain is one disk wide
-    double d_min = 0.03;               // [m] smallest disk diameter of the wave model
-    double d_max = 0.05;               // [m] largest (the chain uses equal disks of d_max)
-    double porosity = 0.16;            // [-] genesis target (strip, block)
-    double density = 2500.0;           // [kg/m^3] grain density unless density_is_bulk
-    bool density_is_bulk = false;
-    double confining_stress = 0.1e6;   // [Pa] genesis stress, and a static traction held on the
-                                       // source and far ends during the wave (0 = none)
-    ContactModelDef model;             // the paper's Table 3.1, with dp_nratio / dp_sratio
+    // The packing, in genesis's own definition: specimen.height is the model length along the
+    // propagation direction [m] (the engine's y), specimen.width the width across it (strip,
+    // block; a chain is one disk wide and uses d_max), d_min, d_max, porosity, density,
+    // density_is_bulk, confining_stress (here also a static traction held on the source and far
+    // ends during the wave; 0 = none, and genesis then packs at 0.1 MPa), model (the paper's
+    // Table 3.1 with the wave's dp_nratio / dp_sratio; wave_specimen() drops the dashpots for
+    // genesis) and seed. Its local_damping (0.7) is genesis's; periodic_x follows the geometry.
+    SpecimenDef specimen = wave_specimen_defaults();
     double frequency = 100.0;          // [Hz] pulse frequency f (duration 1/f)
     double amplitude = 0.01;           // [m/s] peak particle velocity V0
     WaveSource source = WaveSource::velocity;
@@ -82,7 +90,6 @@ struct WaveDef {
     PaperInputs paper;                 // bare inputs of the paper-compatible Eq. 2.13
     double paper_eta0 = 0.042;         // [-] eta_0 of Eq. 3.6 when no beta_n = 0 run is at hand
     std::vector<double> snapshot_times;  // [s] after the pulse starts: particle snapshots "t1", ...
-    std::uint64_t seed = 1;
 };
 
 // Applies a fidelity preset (geometry, size, particle size); the JSON layer applies it first and

@@ -22,8 +22,8 @@ std::vector<Knob> knobs(const WaveDef& b) {
         {"local_damping", &WaveKnobsDef::local_damping, b.local_damping, [](WaveDef& w, double v) { w.local_damping = v; }},
         {"size_factor", &WaveKnobsDef::size_factor, 1.0,
          [](WaveDef& w, double v) {
-             w.d_min *= v;
-             w.d_max *= v;
+             w.specimen.d_min *= v;
+             w.specimen.d_max *= v;
          }},
         {"boundary_mismatch", &WaveKnobsDef::boundary_mismatch, b.boundary_xi - 1.0,
          [](WaveDef& w, double v) { w.boundary_xi = 1.0 + v; }},
@@ -51,7 +51,7 @@ std::vector<WaveDef> knob_runs(const WaveKnobsDef& d) {
     for (const KnobConfig& c : knob_configs(d)) {
         for (std::size_t k = 0; k < d.dp_nratio.size(); ++k) {
             WaveDef w = c.wave;
-            w.model.linear.dp_nratio = d.dp_nratio[k];
+            w.specimen.model.linear.dp_nratio = d.dp_nratio[k];
             w.measure_cs = k == 0;
             runs.push_back(w);
         }

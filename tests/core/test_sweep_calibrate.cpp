@@ -33,7 +33,7 @@ CalibrateResult drive(const CalibrateDef& d, const std::function<WavePoint(doubl
             *runs = static_cast<int>(done.size());
             return p.result;
         }
-        done.push_back(sim(p.next->model.linear.dp_nratio));
+        done.push_back(sim(p.next->specimen.model.linear.dp_nratio));
     }
     ADD_FAILURE() << "calibration did not stop";
     return {};

@@ -18,11 +18,11 @@ namespace {
 WaveDef chain(double beta_n, double frequency) {
     WaveDef d;
     d.geometry = WaveGeometry::chain;
-    d.length = 4.0;
-    d.d_min = d.d_max = 0.02;
+    d.specimen.height = 4.0;
+    d.specimen.d_min = d.specimen.d_max = 0.02;
     d.frequency = frequency;
-    d.model.linear.dp_nratio = beta_n;
-    d.model.linear.dp_sratio = 0.0;
+    d.specimen.model.linear.dp_nratio = beta_n;
+    d.specimen.model.linear.dp_sratio = 0.0;
     d.gauges = {0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5};
     return d;
 }
@@ -79,7 +79,7 @@ TEST(WaveChain, MoreDampingAttenuatesMore) {
 
 TEST(WaveChain, PulseAboveTheCutOffWarns) {
     WaveDef d = chain(0.0, 150000.0);  // f_cut = omega_0 / pi = 119 kHz
-    d.length = 1.0;
+    d.specimen.height = 1.0;
     d.gauges = {0.2, 0.4, 0.6, 0.8};
     const WaveResult r = run_wave(d, RunContext{});
     bool warned = false;
@@ -131,8 +131,8 @@ TEST(WavePresets, PaperIsTheBlockAtAParticleSizeThisMachineRuns) {
     // default) at D 60-100 mm: a few thousand disks, not the 31 000 of D 30-50 mm.
     const WaveDef p = wave_preset(Fidelity::paper);
     EXPECT_EQ(p.geometry, WaveGeometry::block);
-    EXPECT_DOUBLE_EQ(p.length, 8.0);
-    EXPECT_DOUBLE_EQ(p.width, 6.0);
+    EXPECT_DOUBLE_EQ(p.specimen.height, 8.0);
+    EXPECT_DOUBLE_EQ(p.specimen.width, 6.0);
     EXPECT_DOUBLE_EQ(p.frequency, 100.0);
     EXPECT_DOUBLE_EQ(p.amplitude, 0.01);
     EXPECT_TRUE(p.gauges.empty());
@@ -145,10 +145,10 @@ TEST(WavePresets, PaperIsTheBlockAtAParticleSizeThisMachineRuns) {
     EXPECT_GT(n, 5000u);
     EXPECT_LT(n, 12000u);
     // 100 Hz must stay far above the 20-disks-per-wavelength rule (physics.md 5.3) at C ~ 6 km/s.
-    EXPECT_GT(6000.0 / p.frequency / p.d_max, 20.0 * 20.0);
+    EXPECT_GT(6000.0 / p.frequency / p.specimen.d_max, 20.0 * 20.0);
 
     const WaveDef s = wave_preset(Fidelity::standard);
     EXPECT_EQ(s.geometry, WaveGeometry::strip);
-    EXPECT_LT(s.d_max, p.d_max);
+    EXPECT_LT(s.specimen.d_max, p.specimen.d_max);
     EXPECT_EQ(wave_preset(Fidelity::fast).geometry, WaveGeometry::strip);
 }

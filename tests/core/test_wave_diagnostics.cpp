@@ -131,7 +131,7 @@ TEST(WaveDiagnostics, WarnsOfALongWavelengthAMismatchedBoundaryAndMotionBeforeTh
 
 TEST(WaveDiagnostics, AResolvedShortWaveRunCarriesNoWarning) {
     WaveDef d = strip_def();
-    d.length = 200.0;  // the 60 m wavelength is 0.3 model lengths (the gauges stay at 1..7 m)
+    d.specimen.height = 200.0;  // the 60 m wavelength is 0.3 model lengths (the gauges stay at 1..7 m)
     WaveRecord rec = synthetic_record(1e-3);
     const WaveResult r = analysed(d, rec);
     EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();

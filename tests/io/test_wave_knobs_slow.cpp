@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 
@@ -46,6 +47,12 @@ TEST(WaveSeedsSlow, EveryResultBoundsItsNumericalErrorAndExplainsNegativeEta) {
         ASSERT_TRUE(d["numerical_energy_error"].is_number()) << seed;
         ASSERT_TRUE(d["reflected_share_at_gauges"].is_number()) << seed;
         const double eta_e = r["eta_energy_mean"], eta_p = r["eta_peak_mean"];
+        // the README's "eta over seeds" table is these lines
+        std::printf("[ seed %d ] eta_energy %.4f %% eta_peak %.4f %% C_p %.0f m/s numerical_error %.2e "
+                    "reflected_share %.2e superposition_bound %.4f energy_left %.4f\n",
+                    seed, 100.0 * eta_e, 100.0 * eta_p, r["cp_m_s"].get<double>(),
+                    d["numerical_energy_error"].get<double>(), d["reflected_share_at_gauges"].get<double>(),
+                    d["superposition_bound"].get<double>(), d["reflected_energy_fraction"].get<double>());
         EXPECT_LT(std::abs(d["numerical_energy_error"].get<double>()), 0.1 * std::abs(eta_e)) << "seed " << seed;
         EXPECT_GE(d["reflected_share_at_gauges"].get<double>(), 0.0);
         for (auto [name, eta] : {std::pair{"eta_energy_mean", eta_e}, std::pair{"eta_peak_mean", eta_p}}) {
@@ -73,7 +80,7 @@ const demcal::WaveResult& scaled_run(double s, double beta_n) {
     d.frequency = 400.0;
     d.measure_cs = false;
     d.density_scale = s;
-    d.model.linear.dp_nratio = beta_n;
+    d.specimen.model.linear.dp_nratio = beta_n;
     return runs.emplace(std::make_pair(s, beta_n), demcal::run_wave(d, one_thread())).first->second;
 }
 
