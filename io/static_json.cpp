@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "io/genesis_json.h"
 #include "io/model_json.h"
+#include "io/snapshot_json.h"
 #include "io/ucs_json.h"
 
 namespace demcal::io {
@@ -171,6 +172,7 @@ json biaxial_result_to_json(const BiaxialResult& r, bool curve) {
         o["spread"] = {{"seeds", r.spread->seeds},
                        {"cohesion_pa", spread_to_json(r.spread->cohesion_pa)},
                        {"friction_angle_deg", spread_to_json(r.spread->friction_angle_deg)}};
+    if (curve) o["snapshots"] = snapshots_to_json(r.snapshots);  // with the curves: what a page draws
     o["warnings"] = r.warnings;
     return o;
 }
@@ -242,6 +244,7 @@ json brazilian_result_to_json(const BrazilianResult& r, bool curve) {
         o["curve"] = {{"axial_strain", r.curve.axial_strain}, {"force_n_per_m", r.curve.force_n},
                       {"cracks", r.curve.cracks}};
     if (r.spread) o["spread"] = {{"seeds", r.seeds}, {"tensile_strength_pa", spread_to_json(*r.spread)}};
+    if (curve) o["snapshots"] = snapshots_to_json(r.snapshots);
     o["warnings"] = r.warnings;
     return o;
 }

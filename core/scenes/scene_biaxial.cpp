@@ -118,6 +118,8 @@ std::uint64_t confine(const BiaxialDef& d, World& w, double sigma3, double v_cap
 struct Peak {
     double q = 0.0;
     std::size_t index = 0;
+    std::vector<double> x_ref, y_ref;  // [m] positions at the start of loading (displacements)
+    ParticleSnapshot snapshot;         // the state at the peak, rewritten at every new peak
 };
 
 // sigma3_mean: the side walls' stress averaged over the steps since the last sample (the servo
@@ -142,6 +144,7 @@ void sample(const World& w, const Measure& m0, double sigma3_mean, BiaxialTest& 
         const double se = e.strain_linear + e.strain_bond;
         t.quasi_static_ratio = se > 0.0 ? e.kinetic / se : 0.0;
         t.cracks_at_peak = bc;
+        take_snapshot(w, peak.x_ref, peak.y_ref, peak.snapshot);
         for (std::size_t k = 0; k < c.sigma3_pa.size(); ++k)  // the error up to the new peak
             t.sigma3_max_error =
                 std::max(t.sigma3_max_error, std::abs(c.sigma3_pa[k] - t.confining_pa) / t.confining_pa);
@@ -156,7 +159,8 @@ void load_to_failure(const BiaxialDef& d, World& w, BiaxialTest& t, double v_cap
     const auto interval = static_cast<std::uint64_t>(d.history_interval);
     const bool bonded = d.specimen.model.kind == ContactModelKind::linearpbond;
     const BiaxialCurve& c = t.curve;
-    Peak peak;
+    Peak peak{0.0, 0, w.bodies().x, w.bodies().y, {}};
+    peak.snapshot.label = "peak";
     sample(w, m0, m0.sigma3, t, peak);
     double sigma3_sum = 0.0;
     t.stop_reason = "max_strain";
@@ -182,6 +186,7 @@ void load_to_failure(const BiaxialDef& d, World& w, BiaxialTest& t, double v_cap
     t.peak_deviator_pa = peak.q;
     t.peak_strain = c.axial_strain[peak.index];
     t.cracks = w.bond_counts();
+    t.snapshots = {std::move(peak.snapshot), take_snapshot(w, "end", peak.x_ref, peak.y_ref)};
 }
 
 BiaxialTest run_test(const BiaxialDef& d, const Packed& packed, double sigma3, const RunContext& ctx) {
@@ -217,7 +222,12 @@ BiaxialResult run_biaxial_once(const BiaxialDef& d, const RunContext& ctx) {
     std::vector<double> s3, s1;
     for (std::size_t k = 0; k < d.confining_pa.size(); ++k) {
         r.tests.push_back(run_test(d, packed, d.confining_pa[k], ctx));
-        const BiaxialTest& t = r.tests.back();
+        BiaxialTest& t = r.tests.back();
+        for (ParticleSnapshot& snap : t.snapshots) {  // "peak_1", "end_1", ... in the tests' order
+            snap.label.append(1, '_').append(std::to_string(k + 1));  // (not "_" + ...: GCC 12's -Wrestrict false positive)
+            r.snapshots.push_back(std::move(snap));
+        }
+        t.snapshots.clear();
         s3.push_back(t.sigma3_at_peak_pa);
         s1.push_back(t.sigma1_at_peak_pa);
         for (const auto& w : t.warnings) r.warnings.push_back(w);

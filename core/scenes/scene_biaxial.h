@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "core/analysis/fits.h"
+#include "core/engine/snapshot.h"
 #include "core/fidelity.h"
 #include "core/run_context.h"
 #include "core/scenes/platen_rig.h"
@@ -78,6 +79,7 @@ struct BiaxialTest {
     std::uint64_t confine_steps = 0, steps = 0;
     BiaxialCurve curve;
     std::vector<std::string> warnings;
+    std::vector<ParticleSnapshot> snapshots;  // "peak", "end" while the test runs; then moved to the result's
 };
 
 struct BiaxialSpread {
@@ -93,6 +95,9 @@ struct BiaxialResult {
     double timestep_s = 0.0;            // [s]
     std::vector<std::string> warnings;
     std::optional<BiaxialSpread> spread;
+    // Per test k (1, 2, ... in the order of confining_pa; the first seed's): "peak_k" and "end_k",
+    // displacements from the start of that test's loading.
+    std::vector<ParticleSnapshot> snapshots;
 };
 
 void validate(const BiaxialDef& def);  // throws InputError naming the field

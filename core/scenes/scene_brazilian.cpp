@@ -50,6 +50,11 @@ void load_to_failure(const BrazilianDef& d, World& w, double diameter, Brazilian
     const bool bonded = d.specimen.model.kind == ContactModelKind::linearpbond;
     BrazilianCurve& c = r.curve;
     std::size_t peak_index = 0;
+    // Displacements from the start of loading; the peak snapshot is rewritten at every new peak
+    // (into the same buffer), as the UCS does.
+    const std::vector<double> x_ref = w.bodies().x, y_ref = w.bodies().y;
+    ParticleSnapshot at_peak;
+    at_peak.label = "peak";
     auto sample = [&] {
         const double f = platen_force(w);
         const BondCounts bc = w.bond_counts();
@@ -63,6 +68,7 @@ void load_to_failure(const BrazilianDef& d, World& w, double diameter, Brazilian
             const double se = e.strain_linear + e.strain_bond;
             r.quasi_static_ratio = se > 0.0 ? e.kinetic / se : 0.0;
             r.cracks_at_peak = bc;
+            take_snapshot(w, x_ref, y_ref, at_peak);
         }
     };
     sample();
@@ -87,6 +93,7 @@ void load_to_failure(const BrazilianDef& d, World& w, double diameter, Brazilian
     r.peak_strain = c.axial_strain[peak_index];
     r.cracks = w.bond_counts();
     r.timestep_s = w.timestep();
+    r.snapshots = {std::move(at_peak), take_snapshot(w, "end", x_ref, y_ref)};
 }
 
 BrazilianResult run_brazilian_once(const BrazilianDef& d, const RunContext& ctx) {

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "core/analysis/fits.h"
+#include "core/engine/snapshot.h"
 #include "core/fidelity.h"
 #include "core/run_context.h"
 #include "core/scenes/platen_rig.h"
@@ -74,6 +75,8 @@ struct BrazilianResult {
     std::vector<std::string> warnings;
     std::optional<Spread> spread;      // tensile_strength_pa over the seeds
     std::vector<std::uint64_t> seeds;  // the seeds of `spread`
+    std::vector<ParticleSnapshot> snapshots;  // "peak" and "end" (the first seed's); displacements
+                                              // from the start of loading
 };
 
 void validate(const BrazilianDef& def);  // throws InputError naming the field

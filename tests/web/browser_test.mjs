@@ -49,6 +49,19 @@ function expected(processId, r) {
     e["stress-strain"] = fig(2, c.axial_strain.length + 1);
     e.lateral = seriesOf([c.lateral_strain, c.lateral_strain_gauges, c.lateral_strain_circle, c.cracks]);
     e.specimen = { disks: snap.disks, bonds: 0, cracks: snap.bonds.state.filter((s) => s !== 3).length };
+  } else if (processId === "biaxial") {
+    // uPlot.join puts every test's curve on the union of their strains: a test's drawn points are
+    // its distinct strains; one peak marker per test.
+    const tests = r.tests.filter((t) => t.curve);
+    const distinct = (t) => new Set(t.curve.axial_strain).size;
+    const n = tests.reduce((a, t) => a + distinct(t), 0);
+    e.tests = fig(2 * tests.length, n + tests.length);
+    e.cracks = fig(tests.length, n);
+    e.specimen = { disks: snap.disks, bonds: 0, cracks: snap.bonds.state.filter((s) => s !== 3).length };
+  } else if (processId === "brazilian") {
+    const c = r.curve;
+    e.force = fig(3, 2 * c.axial_strain.length + 1);
+    e.specimen = { disks: snap.disks, bonds: 0, cracks: snap.bonds.state.filter((s) => s !== 3).length };
   } else if (processId === "wave") {
     const L = r.gauges.filter((g) => g.name.startsWith("L")), S = r.gauges.filter((g) => g.name.startsWith("S"));
     e["gauges-L"] = { ...seriesOf(L.map((g) => g.v_long_m_s)), markers: L.filter((g) => g.arrival_s !== null).length };

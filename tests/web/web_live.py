@@ -2,8 +2,9 @@
 """The web view and the exports end to end, on a live demcal-server with a token.
 
 Runs the smallest real jobs (fast fidelity, shrunk models: a 10 x 25 mm UCS, a 2 m wave strip,
-a sweep of dp_nratio 0 and 0.3, a two-run calibration, a 10 x 20 mm genesis, and a three-point
-sweep the browser watches while it runs) and then checks
+a sweep of dp_nratio 0 and 0.3, a two-run calibration, a 10 x 20 mm genesis, a 10 x 25 mm biaxial
+at 1 and 10 MPa, the fast Brazilian disk, and a three-point sweep the browser watches while it
+runs) and then checks
   - CSV: every part of each result (from the API with ?f=csv and Accept: text/csv, gzip and not,
     and from `demcal result ID --csv --part P`) parses with Python's csv module and its columns
     and row counts match the result JSON;
@@ -21,6 +22,7 @@ import gzip
 import io
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -75,6 +77,10 @@ def expected_table(result, part):
             return None, s["disks"]
         if part == f"bonds_{s['label']}":
             return ["i", "j", "state"], len(s["bonds"]["i"])
+    m = re.fullmatch(r"([a-z_]+)_(\d+)_([a-z_]+)", part)
+    if m and isinstance(result.get(m.group(1)), list):  # a column object inside an entry (a biaxial test's curve)
+        v = result[m.group(1)][int(m.group(2)) - 1][m.group(3)]
+        return sorted(v), len(next(iter(v.values())))
     if part == "pairs":
         return None, len(result["eta_peak_pairs"])
     if part.endswith("_summary"):
@@ -170,6 +176,19 @@ def check_snapshots(results):
     check(modes(end) == u["cracks"], f"ucs: end snapshot's broken bonds {modes(end)} = cracks")
     check(abs(end["time_s"] - u["time_s"]) <= 1e-12 and peak["time_s"] < end["time_s"], "ucs: peak before the end")
     check(max(abs(d) for d in end["dy_m"]) > 0, "ucs: the end snapshot shows the platens' displacement")
+    for process in ["biaxial", "brazilian"]:
+        r = results[process]
+        labels = [x["label"] for x in r["snapshots"]]
+        if process == "biaxial":
+            n = len(r["tests"])
+            want = [f"{p}_{k + 1}" for k in range(n) for p in ("peak", "end")]
+            ends = [(r["snapshots"][2 * k + 1], r["tests"][k]["cracks"]) for k in range(n)]
+        else:
+            want = ["peak", "end"]
+            ends = [(r["snapshots"][1], r["cracks"])]
+        check(labels == want, f"{process}: snapshots {labels}")
+        check(all(modes(s) == c for s, c in ends), f"{process}: each end snapshot's broken bonds = its cracks")
+        check(all(max(abs(d) for d in s["dy_m"]) > 0 for s, _ in ends), f"{process}: the end snapshots show the loading")
     w = results["wave"]
     times = [x["time_s"] for x in w["snapshots"]]
     want = [0.002, 0.004]
@@ -210,6 +229,8 @@ def main():
             "sweep": submit("sweep", *strip, "dp_nratio_values=[0.3]"),
             "calibrate": submit("calibrate", *strip, "eta_target=0.01", "max_runs=2"),
             "genesis": submit("genesis", "fidelity=fast", "width=0.01", "height=0.02"),
+            "biaxial": submit("biaxial", "fidelity=fast", "width=0.01", "height=0.025", "confining_pa=[1e6,1e7]"),
+            "brazilian": submit("brazilian", "fidelity=fast"),
         }
         t0 = time.time()
         for process, job_id in jobs.items():
@@ -235,7 +256,7 @@ def main():
         check_snapshots(results)
         for process, job_id in jobs.items():
             check_csv(job_id, process, results[process])
-        for process in ["ucs", "wave", "genesis"]:
+        for process in ["ucs", "wave", "genesis", "brazilian"]:
             check_vtk(jobs[process], process, results[process], workdir)
 
         # Sizes on the wire with and without gzip.
@@ -259,7 +280,7 @@ def main():
                 shutil.copy(os.path.join(SRC, "tests", "web", f), npm_dir)
             subprocess.run(["npm", "ci", "--prefix", npm_dir, "--no-audit", "--no-fund", "--loglevel=error"],
                            check=True, stdout=subprocess.DEVNULL)
-        order = ["ucs", "wave", "sweep", "calibrate", "genesis"]
+        order = ["ucs", "wave", "sweep", "calibrate", "genesis", "biaxial", "brazilian"]
         # Long enough (about 10-20 s on 2 idle cores: 0.3 s of simulated time per run) that the page,
         # which redraws every 3 s, must catch it running; the short runs above end in about 1 s.
         live = {"fidelity": "fast", "length": 2.0, "width": 0.4, "duration": 0.3,

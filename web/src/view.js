@@ -44,15 +44,55 @@ function curveFigures(r) {
   return true;
 }
 
-// A biaxial run: one curve per confining stress, on one axis (uPlot.join aligns their x).
+// The index of the largest finite value (the peak), or -1.
+function peakIndex(values) {
+  let k = -1;
+  values.forEach((v, i) => { if (v !== null && Number.isFinite(v) && (k < 0 || v > values[k])) k = i; });
+  return k;
+}
+// A points series that marks values[k] alone.
+function peakMarker(values, label, colour) {
+  const k = peakIndex(values);
+  return { label, values: values.map((v, i) => (i === k ? v : null)), points: true, color: colour };
+}
+
+// A biaxial run: one curve per confining stress, on one axis (uPlot.join aligns their x), each
+// peak marked; the cracks of every test against the same strain axis.
 function testsFigure(r) {
   const tests = (r.tests || []).filter((t) => t.curve && t.curve.axial_strain);
   if (tests.length === 0) return false;
   const y = (t) => t.curve.deviator_pa || t.curve[Object.keys(t.curve)[1]];
   const data = window.uPlot.join(tests.map((t) => [t.curve.axial_strain, y(t).map((v) => v * MPA)]));
-  lineChart(figure("tests", "Deviator stress against axial strain, one curve per confining stress"), {
+  const label = (t) => `σ3 = ${fmt((t.confining_pa ?? t.sigma3_pa ?? 0) * MPA)} MPa`;
+  const curves = tests.map((t, k) => ({ label: label(t), values: data[k + 1], color: color(k) }));
+  lineChart(figure("tests", "Deviator stress against axial strain, one curve per confining stress",
+    tests.map((t) => `${label(t)}: peak ${fmt(t.peak_deviator_pa * MPA)} MPa`).join("; ")), {
     x: data[0], xLabel: "axial strain [-]", yLabel: "σ1 − σ3 [MPa]",
-    series: tests.map((t, k) => ({ label: `σ3 = ${fmt((t.sigma3_pa || 0) * MPA)} MPa`, values: data[k + 1] })),
+    series: curves.concat(curves.map((c, k) => peakMarker(c.values, `peak, ${c.label}`, color(k)))),
+  });
+  const cracked = tests.filter((t) => t.curve.cracks);
+  if (cracked.length) {
+    const cd = window.uPlot.join(cracked.map((t) => [t.curve.axial_strain, t.curve.cracks]));
+    lineChart(figure("cracks", "Broken bonds against axial strain"), {
+      x: cd[0], xLabel: "axial strain [-]", yLabel: "broken bonds",
+      series: cracked.map((t, k) => ({ label: label(t), values: cd[k + 1], color: color(k) })),
+    });
+  }
+  return true;
+}
+
+// A Brazilian run: the platen force against the platens' strain, the peak marked (it gives
+// sigma_t = 2 F / (pi D t)), and the cracks on the second axis.
+function forceFigure(r) {
+  const c = r.curve;
+  if (!c || !c.force_n_per_m || !c.axial_strain) return false;
+  const force = c.force_n_per_m.map((v) => v * 1e-3);
+  const series = [{ label: "platen force", values: force }, peakMarker(force, "peak", "#d1495b")];
+  if (c.cracks) series.push({ label: "cracks", values: c.cracks, scale: "y2", color: "#444" });
+  lineChart(figure("force", "Platen force against platen strain",
+    `peak ${fmt(r.peak_force_n_per_m * 1e-3)} kN/m: σt = ${fmt(r.tensile_strength_pa * MPA)} MPa`), {
+    x: c.axial_strain, xLabel: "platen strain [-]", yLabel: "force [kN per m of thickness]", y2Label: "broken bonds",
+    series,
   });
   return true;
 }
@@ -176,7 +216,7 @@ function drawResult(process, r) {
   else if (process === "genesis") snapshotFigure(r, { caption: "Specimen: disks and their bonds", colorBy: "radius_m", intact: true });
   else if (process === "custom") customFigures(r);
   else {
-    if (!testsFigure(r)) curveFigures(r);
+    if (!testsFigure(r) && !forceFigure(r)) curveFigures(r);
     snapshotFigure(r, { caption: "Specimen with cracks", colorBy: "contact_force_n", intact: false });
   }
 }
