@@ -4,4 +4,4 @@
 # build tree on first run). Screenshots: <build>/tests/web/screens/.
 add_test(NAME web_live
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/web_live.py ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
-set_tests_properties(web_live PROPERTIES LABELS integration TIMEOUT 600)
+set_tests_properties(web_live PROPERTIES LABELS integration TIMEOUT 1200)

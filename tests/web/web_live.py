@@ -59,9 +59,9 @@ def http(path, token=TOKEN, accept="application/json", gz=False):
         return e.code, dict(e.headers), e.read()
 
 
-def cli(*args):
+def cli(*args, timeout=300):
     cmd = [f"{BUILD}/client/demcal", "--server", BASE, "--token", TOKEN, *args]
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
 
 
 def rows_of(text):
@@ -234,7 +234,9 @@ def main():
         }
         t0 = time.time()
         for process, job_id in jobs.items():
-            r = cli("wait", job_id, "--timeout", "240")
+            # (generous: the seven jobs share two workers, and a loaded 2-core machine runs them
+            # several times slower than the ~2 min they take idle)
+            r = cli("wait", job_id, "--timeout", "600", timeout=660)
             # A calibration that ends without an answer (max_runs=2: `exhausted` or `unreachable`)
             # is a successful job whose `demcal wait` exits 4 (the CLI's documented code).
             ok_codes = (0, 4) if process == "calibrate" else (0,)
