@@ -1,5 +1,7 @@
 #include "core/engine/contact_model.h"
 
+#include "core/engine/contact_kernel.h"
+
 #include "core/validation.h"
 
 #include <algorithm>
@@ -87,139 +89,24 @@ void install_bond(const BondDef& def, double r1, double r2, double ten, double c
 }
 
 double bond_tensile_stress(const ContactConfig& cfg, const ContactState& st) {
-    return -st.pb_fn / cfg.pb_area + cfg.pb_mcf * std::abs(st.pb_m) * cfg.pb_radius / cfg.pb_inertia;
+    return kernel::bond_tensile_stress(cfg, st);
 }
 
 double bond_shear_stress(const ContactConfig& cfg, const ContactState& st) {
-    return std::abs(st.pb_fs) / cfg.pb_area;
+    return kernel::bond_shear_stress(cfg, st);
 }
 
 double linear_strain_energy(const ContactConfig& cfg, const ContactState& st) {
-    double e = 0.0;
-    if (cfg.kn > 0.0) e += 0.5 * st.fn * st.fn / cfg.kn;
-    if (cfg.ks > 0.0) e += 0.5 * st.fs * st.fs / cfg.ks;
-    return e;
+    return kernel::linear_strain_energy(cfg, st);
 }
 
 double bond_strain_energy(const ContactConfig& cfg, const ContactState& st) {
-    if (st.bond != BondState::bonded) return 0.0;
-    return 0.5 * st.pb_fn * st.pb_fn / cfg.pb_kn_area + 0.5 * st.pb_fs * st.pb_fs / cfg.pb_ks_area +
-           0.5 * st.pb_m * st.pb_m / cfg.pb_kn_inertia;
+    return kernel::bond_strain_energy(cfg, st);
 }
-
-namespace {
-
-// Fraction of this step during which the linear part was closed. The gap moved from
-// gap + d_dn to gap over the step; on the step on which it closes (or opens) only the part of the
-// step after (or before) it crossed zero loads the linear springs and dashpots. On the closing
-// step this is PFC's activation correction overlap/|d_dn| [S9]; the opening step is its mirror.
-double closed_fraction(const ContactState& st, const ContactKinematics& kin) {
-    const bool now = kin.gap <= 0.0;
-    if (now == st.touching || kin.d_dn == 0.0) return now ? 1.0 : 0.0;
-    const double f = now ? -kin.gap / kin.d_dn              // closing: d_dn > 0
-                         : (kin.gap + kin.d_dn) / kin.d_dn;  // opening: d_dn < 0
-    return std::clamp(f, 0.0, 1.0);
-}
-
-// The linear part opens. Its normal force is zero at a positive gap in both lin_modes. Its shear
-// force is bounded by fric * fn, which goes to zero as the surfaces part, so in the continuous
-// limit the spring has slipped its energy away by then: what is left is booked as slip, so that
-// the ledger closes.
-void open_linear(const ContactConfig& cfg, ContactState& st) {
-    if (st.touching && cfg.ks > 0.0) st.e_slip += 0.5 * st.fs * st.fs / cfg.ks;
-    st.fn = st.fs = 0.0;
-    st.slipping = false;
-    st.touching = false;
-}
-
-// Linear component of a closed contact: no tension, Coulomb friction (physics.md §1.1). The
-// increments are scaled by the closed fraction of the step.
-void update_linear(const ContactConfig& cfg, ContactState& st, const ContactKinematics& kin,
-                   double closed) {
-    if (cfg.lin_mode == 0) {
-        st.fn = cfg.kn * (-kin.gap);
-    } else {
-        st.fn = std::max(0.0, st.fn + cfg.kn * closed * kin.d_dn);
-    }
-    const double d_ds = closed * kin.d_ds;
-    const double fs_old = st.fs;
-    const double trial = fs_old - cfg.ks * d_ds;
-    const double limit = cfg.fric * st.fn;
-    if (std::abs(trial) > limit) {
-        st.fs = std::copysign(limit, trial);
-        st.slipping = true;
-        // Work done on the shear spring minus the change of its stored energy.
-        if (cfg.ks > 0.0) {
-            st.e_slip += -0.5 * (fs_old + st.fs) * d_ds - (st.fs * st.fs - fs_old * fs_old) / (2.0 * cfg.ks);
-        }
-    } else {
-        st.fs = trial;
-        st.slipping = false;
-    }
-    st.touching = true;
-}
-
-// Dashpots act while the contact is active (closed or bonded), on the step's mean relative
-// velocity delta/dt (physics.md §1.2); an unbonded contact's dashpots only over the closed
-// fraction of the step. Energy: each force works over the centred displacement in the
-// leapfrog's energy (World::energy), i.e. the trapezoid of the old and new force over this
-// step's increment; that is what makes the ledger close to round-off at beta > 0 too.
-void update_dashpots(const ContactConfig& cfg, ContactState& st, const ContactKinematics& kin,
-                     double active, bool bonded) {
-    const double fdn_old = st.fdn, fds_old = st.fds;
-    st.fdn = active * cfg.cn * kin.d_dn / kin.dt;
-    st.fds = -active * cfg.cs * kin.d_ds / kin.dt;
-    if ((cfg.dp_mode & 1) && !bonded && st.fn + st.fdn < 0.0) st.fdn = -st.fn;
-    if ((cfg.dp_mode & 2) && st.slipping) st.fds = 0.0;
-    st.e_dashpot += 0.5 * ((fdn_old + st.fdn) * kin.d_dn - (fds_old + st.fds) * kin.d_ds);
-}
-
-// Parallel bond: incremental update, then strength checks (physics.md §1.3). With d_dn the exact
-// change of the gap, the normal force is kbar_n Abar times the total stretch since installation.
-bool update_bond(const ContactConfig& cfg, ContactState& st, const ContactKinematics& kin) {
-    st.pb_fn += cfg.pb_kn_area * kin.d_dn;
-    st.pb_fs -= cfg.pb_ks_area * kin.d_ds;
-    st.pb_m -= cfg.pb_kn_inertia * kin.d_theta;
-    const double sigma = bond_tensile_stress(cfg, st);
-    BondState broken = BondState::bonded;
-    if (sigma >= cfg.pb_ten) {
-        broken = BondState::broken_tension;
-    } else {
-        const double sigma_axial = -st.pb_fn / cfg.pb_area;  // tension-positive, no moment
-        const double tau_c = cfg.pb_coh - sigma_axial * cfg.pb_tan_fa;
-        if (bond_shear_stress(cfg, st) >= tau_c) broken = BondState::broken_shear;
-    }
-    if (broken == BondState::bonded) return false;
-    st.e_break += bond_strain_energy(cfg, st);
-    st.pb_fn = st.pb_fs = st.pb_m = 0.0;
-    st.bond = broken;
-    return true;
-}
-
-}  // namespace
 
 ContactResultant update_contact(const ContactConfig& cfg, ContactState& st,
                                 const ContactKinematics& kin) {
-    const bool bonded = st.bond == BondState::bonded;
-    const bool touching = kin.gap <= 0.0;
-    const double closed = closed_fraction(st, kin);
-    ContactResultant out;
-    if (touching) {
-        update_linear(cfg, st, kin, closed);
-    } else {
-        open_linear(cfg, st);
-        if (!bonded && closed == 0.0) {
-            st.fdn = st.fds = 0.0;
-            return out;
-        }
-    }
-    update_dashpots(cfg, st, kin, bonded ? 1.0 : closed, bonded);
-    if (bonded) out.broke = update_bond(cfg, st, kin);
-
-    out.fn = st.fn + st.fdn + st.pb_fn;
-    out.fs = st.fs + st.fds + st.pb_fs;
-    out.moment = st.pb_m;
-    return out;
+    return kernel::update_contact(cfg, st, kin);
 }
 
 void validate_model(const ContactModelDef& m, const std::string& p) {

@@ -29,7 +29,13 @@ BondCounts ParticleSnapshot::bond_counts() const {
     return n;
 }
 
-void fill_snapshot(const Bodies& b, const PairList& contacts, const std::vector<double>& x_ref,
+namespace {
+
+ContactState state_of(const ContactStore& c, std::size_t k) { return c.state(k); }
+const ContactState& state_of(const PairList& c, std::size_t k) { return c.state[k]; }
+
+template <class List>
+void fill_snapshot_from(const Bodies& b, const List& contacts, const std::vector<double>& x_ref,
                    const std::vector<double>& y_ref, double period_x, ParticleSnapshot& out) {
     const std::size_t n = b.size();
     out.x.assign(b.x.begin(), b.x.end());
@@ -52,7 +58,7 @@ void fill_snapshot(const Bodies& b, const PairList& contacts, const std::vector<
     for (std::size_t c = 0; c < contacts.size(); ++c) {
         const auto i = static_cast<std::uint32_t>(contacts.key[c] >> 32);
         const auto j = static_cast<std::uint32_t>(contacts.key[c] & 0xffffffffu);
-        const ContactState& st = contacts.state[c];
+        const ContactState st = state_of(contacts, c);
         const double f = contact_force_magnitude(st);
         out.contact_force[i] += f;
         out.contact_force[j] += f;
@@ -61,6 +67,18 @@ void fill_snapshot(const Bodies& b, const PairList& contacts, const std::vector<
         out.bond_j.push_back(j);
         out.bond_state.push_back(st.bond);
     }
+}
+
+}  // namespace
+
+void fill_snapshot(const Bodies& b, const ContactStore& contacts, const std::vector<double>& x_ref,
+                   const std::vector<double>& y_ref, double period_x, ParticleSnapshot& out) {
+    fill_snapshot_from(b, contacts, x_ref, y_ref, period_x, out);
+}
+
+void fill_snapshot(const Bodies& b, const PairList& contacts, const std::vector<double>& x_ref,
+                   const std::vector<double>& y_ref, double period_x, ParticleSnapshot& out) {
+    fill_snapshot_from(b, contacts, x_ref, y_ref, period_x, out);
 }
 
 void take_snapshot(const World& w, const std::vector<double>& x_ref, const std::vector<double>& y_ref,

@@ -49,6 +49,8 @@ struct ParticleSnapshot {
 // or empty for zero displacement) are the reference positions [m]; period_x [m] > 0 makes the
 // x displacement the minimum image (a disk that crossed a periodic side has not moved a period).
 // Velocities are the bodies' own (half-step) values; take_snapshot() synchronises them.
+void fill_snapshot(const Bodies& bodies, const ContactStore& contacts, const std::vector<double>& x_ref,
+                   const std::vector<double>& y_ref, double period_x, ParticleSnapshot& out);
 void fill_snapshot(const Bodies& bodies, const PairList& contacts, const std::vector<double>& x_ref,
                    const std::vector<double>& y_ref, double period_x, ParticleSnapshot& out);
 

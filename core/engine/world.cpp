@@ -5,11 +5,26 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/engine/contact_kernel.h"
 #include "core/error.h"
 
 namespace demcal {
 
 namespace {
+// The kernel's views of a ball-ball contact (contact_kernel.h): locals the loop fills from the
+// compact records (contact_store.h) and writes back; the bond members only for a bonded one.
+struct HotConfig {
+    double kn, ks, cn, cs, fric;
+    std::uint8_t dp_mode, lin_mode;
+    double pb_kn_area = 0.0, pb_ks_area = 0.0, pb_kn_inertia = 0.0, pb_radius = 0.0, pb_area = 0.0,
+           pb_inertia = 0.0, pb_ten = 0.0, pb_coh = 0.0, pb_tan_fa = 0.0, pb_mcf = 1.0;
+};
+struct HotState {
+    double fn, fs, fdn, fds, e_dashpot, e_slip;
+    BondState bond;
+    bool slipping, touching;
+    double pb_fn = 0.0, pb_fs = 0.0, pb_m = 0.0, e_break = 0.0;
+};
 // Below this many items a parallel region costs more than it saves (thread wake-up is a few
 // microseconds); the result is bit-identical either way.
 constexpr std::size_t parallel_min = 1024;
@@ -80,8 +95,7 @@ void World::refresh() {
     for (const auto& d : force_drivers_) driven += d.bodies.size();
     force_driver_prev_.assign(2 * driven, 0.0);
     absorber_prev_.assign(2 * absorbers_.size(), 0.0);
-    for (auto* v : {&kn_sum_, &ks_sum_, &krot_sum_, &kn_raw_, &ks_raw_, &krot_raw_, &cn_sum_, &cs_sum_, &crot_sum_})
-        v->assign(n, 0.0);
+    contacts_.model = ModelConstants::of(settings_.model);
     rebuild();
     if (steps_ == 0) evaluate_at_rest();
 }
@@ -97,23 +111,25 @@ void World::evaluate_at_rest() {
 }
 
 void World::clear_contacts() {
-    for (const auto& st : contacts_.state) accumulate_retired(st);
-    for (const auto& st : wall_contacts_.state) accumulate_retired(st);
+    for (std::size_t k = 0; k < contacts_.size(); ++k) accumulate_retired(contacts_, k);
+    for (std::size_t k = 0; k < wall_contacts_.size(); ++k) accumulate_retired(wall_contacts_, k);
     contacts_.clear();
     wall_contacts_.clear();
     need_rebuild_ = true;
 }
 
 void World::restore_contacts(const PairList& contacts) {
-    contacts_ = contacts;
+    contacts_.model = ModelConstants::of(settings_.model);
+    contacts_.assign(contacts);
     rebuild();
     if (steps_ == 0) evaluate_at_rest();
 }
 
-void World::accumulate_retired(const ContactState& st) {
-    e_retired_dashpot_ += st.e_dashpot;
-    e_retired_slip_ += st.e_slip;
-    e_retired_break_ += st.e_break;
+template <class List>
+void World::accumulate_retired(const List& list, std::size_t k) {
+    e_retired_dashpot_ += list.retired_dashpot(k);
+    e_retired_slip_ += list.retired_slip(k);
+    e_retired_break_ += list.retired_break(k);
 }
 
 // In place, so a rebuild needs no second copy of the contact list (its config and state are
@@ -121,23 +137,19 @@ void World::accumulate_retired(const ContactState& st) {
 // compacting the survivors to the front (the write index never passes the read index) and
 // noting the new keys; pass 2 merges the new keys in from the back (the write index never falls
 // below the read index). The result is the same sorted list a merge into a fresh buffer gives.
-template <class Mix>
-void World::merge_candidates(PairList& list, bool keep_bonded, Mix&& mix) {
+template <class List, class Mix>
+void World::merge_candidates(List& list, bool keep_bonded, Mix&& mix) {
     fresh_.clear();
     std::size_t w = 0, a = 0, c = 0;
     auto keep = [&](std::size_t k) {
-        if (w != k) {
-            list.key[w] = list.key[k];
-            list.config[w] = list.config[k];
-            list.state[w] = list.state[k];
-        }
+        if (w != k) list.move_entry(k, w);
         ++w;
     };
     const std::size_t n_old = list.size();
     while (a < n_old || c < candidates_.size()) {
         if (c == candidates_.size() || (a < n_old && list.key[a] < candidates_[c])) {
-            if (keep_bonded && list.state[a].bond == BondState::bonded) keep(a);
-            else accumulate_retired(list.state[a]);
+            if (keep_bonded && list.bonded(a)) keep(a);
+            else accumulate_retired(list, a);
             ++a;
         } else if (a == n_old || candidates_[c] < list.key[a]) {
             fresh_.push_back(candidates_[c++]);
@@ -147,22 +159,16 @@ void World::merge_candidates(PairList& list, bool keep_bonded, Mix&& mix) {
         }
     }
     const std::size_t total = w + fresh_.size();
-    list.key.resize(total);
-    list.config.resize(total);
-    list.state.resize(total);
+    list.resize(total);
     std::size_t o = total, i = w, j = fresh_.size();
     while (j > 0) {
         --o;
         if (i > 0 && list.key[i - 1] > fresh_[j - 1]) {
             --i;
-            list.key[o] = list.key[i];
-            list.config[o] = list.config[i];
-            list.state[o] = list.state[i];
+            list.move_entry(i, o);
         } else {
             --j;
-            list.key[o] = fresh_[j];
-            list.config[o] = mix(fresh_[j]);
-            list.state[o] = ContactState{};
+            list.init_entry(o, fresh_[j], mix(fresh_[j]));
         }
     }
 }
@@ -198,6 +204,7 @@ void World::rebuild() {
         const std::uint32_t i = key_first(key), j = key_second(key);
         return mix_ball_ball(settings_.model, b.radius[i], b.radius[j], inertial_mass(i), inertial_mass(j));
     });
+    contacts_.repack_bonds();  // drops the records of retired contacts (broken bonds)
 
     // Ball-wall candidates (few walls: a direct loop), merged the same way.
     candidates_.clear();
@@ -224,7 +231,6 @@ void World::rebuild() {
     out_fy_.resize(contacts_.size());
     out_t1_.resize(contacts_.size());
     out_t2_.resize(contacts_.size());
-    switched_.resize(contacts_.size());
     ++rebuilds_;
     need_rebuild_ = false;
     compute_timestep();
@@ -267,25 +273,29 @@ void World::compute_timestep() {
     // closed: linear (dashpot-inflated in (1)) plus bond, in the translational, the rotational
     // and the damped estimate (2). An open contact thus never makes the step unstable on closing.
     // (tests/core/test_switching.cpp checks this against the pair's exact modes.)
+    // The per-body sums are scratch of this call (not members: they were 72 B per disk held for
+    // a computation that runs only at rebuilds and bond breaks).
     const Bodies& b = bodies_;
     const std::size_t n = b.size();
-    for (auto* v : {&kn_sum_, &ks_sum_, &krot_sum_, &kn_raw_, &ks_raw_, &krot_raw_, &cn_sum_, &cs_sum_, &crot_sum_})
-        std::fill(v->begin(), v->end(), 0.0);
+    std::vector<double> kn_sum(n), ks_sum(n), krot_sum(n);  // dashpot-inflated (PFC)
+    std::vector<double> kn_raw(n), ks_raw(n), krot_raw(n);  // plain stiffness sums
+    std::vector<double> cn_sum(n), cs_sum(n), crot_sum(n);  // dashpot coefficient sums
     auto add = [&](std::uint32_t i, const ContactConfig& cfg) {
         const double r2 = b.radius[i] * b.radius[i];
-        kn_sum_[i] += cfg.dt_kn;
-        ks_sum_[i] += cfg.dt_ks;
-        krot_sum_[i] += cfg.pb_kn_inertia + cfg.dt_ks * r2;
-        kn_raw_[i] += cfg.kn + cfg.pb_kn_area;
-        ks_raw_[i] += cfg.ks + cfg.pb_ks_area;
-        krot_raw_[i] += cfg.pb_kn_inertia + (cfg.ks + cfg.pb_ks_area) * r2;
-        cn_sum_[i] += cfg.cn;
-        cs_sum_[i] += cfg.cs;
-        crot_sum_[i] += cfg.cs * r2;
+        kn_sum[i] += cfg.dt_kn;
+        ks_sum[i] += cfg.dt_ks;
+        krot_sum[i] += cfg.pb_kn_inertia + cfg.dt_ks * r2;
+        kn_raw[i] += cfg.kn + cfg.pb_kn_area;
+        ks_raw[i] += cfg.ks + cfg.pb_ks_area;
+        krot_raw[i] += cfg.pb_kn_inertia + (cfg.ks + cfg.pb_ks_area) * r2;
+        cn_sum[i] += cfg.cn;
+        cs_sum[i] += cfg.cs;
+        crot_sum[i] += cfg.cs * r2;
     };
     for (std::size_t c = 0; c < contacts_.size(); ++c) {
-        add(key_first(contacts_.key[c]), contacts_.config[c]);
-        add(key_second(contacts_.key[c]), contacts_.config[c]);
+        const ContactConfig cfg = contacts_.config(c);
+        add(key_first(contacts_.key[c]), cfg);
+        add(key_second(contacts_.key[c]), cfg);
     }
     for (std::size_t c = 0; c < wall_contacts_.size(); ++c)
         add(key_first(wall_contacts_.key[c]), wall_contacts_.config[c]);
@@ -304,13 +314,13 @@ void World::compute_timestep() {
         const ContactConfig self =
             mix_ball_ball(settings_.model, b.radius[i], b.radius[i], b.mass[i], b.mass[i]);
         const double r2 = b.radius[i] * b.radius[i];
-        const double ktran = std::max({kn_sum_[i], ks_sum_[i], self.dt_kn, self.dt_ks});
-        const double krot = std::max(krot_sum_[i], self.dt_ks * r2);
+        const double ktran = std::max({kn_sum[i], ks_sum[i], self.dt_kn, self.dt_ks});
+        const double krot = std::max(krot_sum[i], self.dt_ks * r2);
         dt_min = std::min(dt_min, std::sqrt(b.mass[i] / ktran));
         dt_min = std::min(dt_min, std::sqrt(b.inertia[i] / krot));
-        dt_min = std::min(dt_min, oscillator_limit(b.mass[i], kn_raw_[i], cn_sum_[i]));
-        dt_min = std::min(dt_min, oscillator_limit(b.mass[i], ks_raw_[i], cs_sum_[i]));
-        dt_min = std::min(dt_min, oscillator_limit(b.inertia[i], krot_raw_[i], crot_sum_[i]));
+        dt_min = std::min(dt_min, oscillator_limit(b.mass[i], kn_raw[i], cn_sum[i]));
+        dt_min = std::min(dt_min, oscillator_limit(b.mass[i], ks_raw[i], cs_sum[i]));
+        dt_min = std::min(dt_min, oscillator_limit(b.inertia[i], krot_raw[i], crot_sum[i]));
     }
     dt_critical_ = std::isfinite(dt_min) ? dt_min : 1.0;
     dt_ = settings_.timestep ? *settings_.timestep : settings_.timestep_safety * dt_critical_;
@@ -328,13 +338,17 @@ std::size_t World::install_bonds(double gap_max, std::uint64_t seed) {
     for (std::size_t c = 0; c < contacts_.size(); ++c) {
         const auto i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
         const double gap = separation(i, j).norm() - bodies_.radius[i] - bodies_.radius[j];
-        if (gap > gap_max || contacts_.state[c].bond == BondState::bonded) continue;
+        if (gap > gap_max || contacts_.bonded(c)) continue;
         const double ten = std::max(0.0, bd.pb_ten + bd.pb_ten_sd * normal_deviate(rng));
         const double coh = std::max(0.0, bd.pb_coh + bd.pb_coh_sd * normal_deviate(rng));
-        demcal::install_bond(bd, bodies_.radius[i], bodies_.radius[j], ten, coh, contacts_.config[c],
-                     contacts_.state[c]);
+        ContactConfig cfg = contacts_.config(c);
+        ContactState st = contacts_.state(c);
+        demcal::install_bond(bd, bodies_.radius[i], bodies_.radius[j], ten, coh, cfg, st);
+        contacts_.set(c, cfg, st);
         ++installed;
     }
+    contacts_.repack_bonds();
+    contacts_.bonds.shrink_to_fit();  // grown by doubling above; set-up, not the step loop
     compute_timestep();
     return installed;
 }
@@ -348,32 +362,36 @@ bool World::install_bond(std::uint32_t i, std::uint32_t j, std::uint64_t seed) {
     const auto c = static_cast<std::size_t>(it - contacts_.key.begin());
     if (it == contacts_.key.end() || *it != key) {
         contacts_.key.insert(it, key);
-        contacts_.config.insert(contacts_.config.begin() + static_cast<long>(c),
-                                mix_ball_ball(settings_.model, bodies_.radius[i], bodies_.radius[j],
-                                              inertial_mass(i), inertial_mass(j)));
-        contacts_.state.insert(contacts_.state.begin() + static_cast<long>(c), ContactState{});
+        contacts_.hot.insert(contacts_.hot.begin() + static_cast<long>(c), ContactHot{});
+        contacts_.cold.insert(contacts_.cold.begin() + static_cast<long>(c), ContactCold{});
+        contacts_.init_entry(c, key, mix_ball_ball(settings_.model, bodies_.radius[i], bodies_.radius[j],
+                                                   inertial_mass(i), inertial_mass(j)));
     }
     std::mt19937_64 rng(seed ^ key);
     const BondDef& bd = settings_.model.bond;
     const double ten = std::max(0.0, bd.pb_ten + bd.pb_ten_sd * normal_deviate(rng));
     const double coh = std::max(0.0, bd.pb_coh + bd.pb_coh_sd * normal_deviate(rng));
-    demcal::install_bond(bd, bodies_.radius[i], bodies_.radius[j], ten, coh, contacts_.config[c], contacts_.state[c]);
+    ContactConfig cfg = contacts_.config(c);
+    ContactState st = contacts_.state(c);
+    demcal::install_bond(bd, bodies_.radius[i], bodies_.radius[j], ten, coh, cfg, st);
+    contacts_.set(c, cfg, st);
+    contacts_.repack_bonds();
     build_gather_table();
     out_fx_.resize(contacts_.size());
     out_fy_.resize(contacts_.size());
     out_t1_.resize(contacts_.size());
     out_t2_.resize(contacts_.size());
-    switched_.resize(contacts_.size());
     compute_timestep();
     return true;
 }
 
 void World::set_model(const ContactModelDef& model) {
     settings_.model = model;
+    contacts_.model = ModelConstants::of(model);
     for (std::size_t c = 0; c < contacts_.size(); ++c) {
         const auto i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
-        const ContactConfig old = contacts_.config[c];
-        ContactState& st = contacts_.state[c];
+        const ContactConfig old = contacts_.config(c);
+        ContactState st = contacts_.state(c);
         ContactConfig cfg =
             mix_ball_ball(model, bodies_.radius[i], bodies_.radius[j], inertial_mass(i), inertial_mass(j));
         if (st.bond == BondState::bonded) {
@@ -381,8 +399,9 @@ void World::set_model(const ContactModelDef& model) {
             demcal::install_bond(model.bond, bodies_.radius[i], bodies_.radius[j], old.pb_ten, old.pb_coh, cfg, st);
             st = keep;
         }
-        contacts_.config[c] = cfg;
+        contacts_.set(c, cfg, st);
     }
+    contacts_.repack_bonds();
     compute_timestep();
 }
 
@@ -477,8 +496,10 @@ void World::contact_forces(int threads) {
     const std::size_t nc = contacts_.size();
     int broke = 0;
     const std::uint64_t* keys = contacts_.key.data();
-    const ContactConfig* cfgs = contacts_.config.data();
-    ContactState* states = contacts_.state.data();
+    ContactHot* hots = contacts_.hot.data();
+    ContactCold* colds = contacts_.cold.data();
+    BondRecord* bonds = contacts_.bonds.data();
+    const ModelConstants model = contacts_.model;
     const bool periodic = settings_.periodic_x.has_value();
     const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
     const std::size_t nb = b.size();
@@ -498,10 +519,10 @@ void World::contact_forces(int threads) {
         const double dy = b.y[j] - b.y[i];
         const double dist = std::sqrt(dx * dx + dy * dy);
         const double gap = dist - b.radius[i] - b.radius[j];
-        ContactState& st = states[c];
-        if (gap > 0.0 && st.bond != BondState::bonded && !st.touching) {
-            st.fn = st.fs = st.fdn = st.fds = 0.0;
-            st.slipping = false;
+        ContactHot& h = hots[c];
+        if (gap > 0.0 && h.bond_state != BondState::bonded && !h.touching) {
+            h.fn = h.fs = h.fdn = h.fds = 0.0;
+            h.slipping = false;
             out_fx_[c] = out_fy_[c] = out_t1_[c] = out_t2_[c] = 0.0;
             continue;
         }
@@ -525,23 +546,64 @@ void World::contact_forces(int threads) {
             kin.d_theta = (b.omega[j] - b.omega[i]) * dt;
         }
         kin.dt = dt;
+        // The kernel's views of this contact: the hot record, the world's model constants and,
+        // for a bonded contact, its bond record; written back below.
+        HotConfig cfg{h.kn, h.ks, h.cn, h.cs, model.fric, model.dp_mode, model.lin_mode};
+        HotState st{h.fn, h.fs, h.fdn, h.fds, h.e_dashpot, h.e_slip, h.bond_state, h.slipping, h.touching};
+        BondRecord* bond = h.bond_state == BondState::bonded ? &bonds[h.bond] : nullptr;
+        if (bond) {
+            cfg.pb_kn_area = bond->kn_area;
+            cfg.pb_ks_area = bond->ks_area;
+            cfg.pb_kn_inertia = bond->kn_inertia;
+            cfg.pb_radius = bond->radius;
+            cfg.pb_area = 2.0 * bond->radius;
+            cfg.pb_inertia = bond->inertia;
+            cfg.pb_ten = bond->ten;
+            cfg.pb_coh = bond->coh;
+            cfg.pb_tan_fa = model.pb_tan_fa;
+            cfg.pb_mcf = model.pb_mcf;
+            st.pb_fn = bond->fn;
+            st.pb_fs = bond->fs;
+            st.pb_m = bond->m;
+        }
         const bool was_touching = st.touching;
         const double fn_old = st.fn;
-        const ContactResultant r = update_contact(cfgs[c], st, kin);
+        const ContactResultant r = kernel::update_contact(cfg, st, kin);
+        h.fn = st.fn;
+        h.fs = st.fs;
+        h.fdn = st.fdn;
+        h.fds = st.fds;
+        h.e_dashpot = st.e_dashpot;
+        h.e_slip = st.e_slip;
+        h.bond_state = st.bond;
+        h.slipping = st.slipping;
+        h.touching = st.touching;
+        if (bond) {
+            bond->fn = st.pb_fn;
+            bond->fs = st.pb_fs;
+            bond->m = st.pb_m;
+            if (r.broke) colds[c].e_break += st.e_break;  // st.e_break started at 0: exact
+        }
         const bool switched = st.touching != was_touching;
-        if ((switched || st.carried != 0.0f) && !at_rest_ && cfgs[c].kn > 0.0) {
+        if ((switched || h.carried != 0.0f) && !at_rest_ && h.kn > 0.0) {
             // The linear spring switched within this step: record its energy defect (stored
             // change minus work, which the trapezoid leaves when the stiffness jumps inside the
             // step), plus any defect carried from an earlier step, for switch_corrections().
-            double defect = st.carried;
-            st.carried = 0.0f;
+            double defect = h.carried;
+            h.carried = 0.0f;
             if (switched)
-                defect += 0.5 * (st.fn * st.fn - fn_old * fn_old) / cfgs[c].kn - 0.5 * (fn_old + st.fn) * kin.d_dn;
+                defect += 0.5 * (st.fn * st.fn - fn_old * fn_old) / h.kn - 0.5 * (fn_old + st.fn) * kin.d_dn;
             const double d_central = -dt * ((b.vx[j] - b.vx[i]) * n.x + (b.vy[j] - b.vy[i]) * n.y);
             std::size_t slot;
 #pragma omp atomic capture
             slot = n_switched++;
-            switched_[slot] = {static_cast<std::uint32_t>(c), defect, d_central, 0.0};
+            const Switched sw{static_cast<std::uint32_t>(c), defect, d_central, 0.0};
+            if (slot < switched_.size()) {
+                switched_[slot] = sw;
+            } else {
+#pragma omp critical(demcal_switched_overflow)
+                switched_overflow_.push_back(sw);
+            }
         }
         const Vec2 f2 = n * r.fn + t * r.fs;
         out_fx_[c] = f2.x;
@@ -573,6 +635,14 @@ void World::contact_forces(int threads) {
     }  // omp parallel
     if (broke > 0) bonds_broke_ = true;
     n_switched_ = n_switched;
+    if (!switched_overflow_.empty()) {
+        // More contacts switched than ever before: the buffer grows to this step's count (the
+        // order is restored by switch_corrections' sort by contact).
+        const std::size_t had = switched_.size();
+        switched_.resize(n_switched);
+        std::copy(switched_overflow_.begin(), switched_overflow_.end(), switched_.begin() + static_cast<long>(had));
+        switched_overflow_.clear();
+    }
 }
 
 void World::switch_corrections() {
@@ -638,7 +708,7 @@ void World::switch_corrections() {
     for (std::size_t k = 0; k < n_switched_; ++k) {
         const Switched& sw = switched_[k];
         if (sw.e == 0.0) {
-            contacts_.state[sw.contact].carried = static_cast<float>(sw.defect);
+            contacts_.hot[sw.contact].carried = static_cast<float>(sw.defect);
             continue;
         }
         // e's work over the next step is fixed now: the ledger books it at once
@@ -648,7 +718,7 @@ void World::switch_corrections() {
         e_switch_pending_ -= 0.5 * sw.e * s2;
         // what the sweeps left of the defect is carried
         const double left = sw.defect - 0.5 * sw.e * (sw.d_central + s2);
-        contacts_.state[sw.contact].carried = static_cast<float>(left);
+        contacts_.hot[sw.contact].carried = static_cast<float>(left);
     }
 }
 
@@ -685,7 +755,7 @@ void World::boundary_forces() {
             kin.d_theta = -b.omega[i] * dt;
         }
         kin.dt = dt;
-        const ContactResultant r = update_contact(wall_contacts_.config[c], st, kin);
+        const ContactResultant r = kernel::update_contact(wall_contacts_.config[c], st, kin);
         const Vec2 f_wall = n * r.fn + t * r.fs;  // on the wall (piece 2)
         b.fx[i] -= f_wall.x;
         b.fy[i] -= f_wall.y;
@@ -783,12 +853,14 @@ void World::damping(int threads) {
 
 void World::clear_broken_bond_configs() {
     for (std::size_t c = 0; c < contacts_.size(); ++c) {
-        ContactConfig& cfg = contacts_.config[c];
-        if (contacts_.state[c].bond != BondState::bonded && cfg.pb_area > 0.0) {
-            cfg.dt_kn -= cfg.pb_kn_area;
-            cfg.dt_ks -= cfg.pb_ks_area;
-            cfg.pb_kn_area = cfg.pb_ks_area = cfg.pb_kn_inertia = 0.0;
-            cfg.pb_area = cfg.pb_inertia = cfg.pb_radius = 0.0;
+        const ContactHot& h = contacts_.hot[c];
+        if (h.bond == no_bond || h.bond_state == BondState::bonded) continue;
+        BondRecord& bond = contacts_.bonds[h.bond];
+        if (bond.radius > 0.0) {  // Abar = 2 Rbar > 0
+            contacts_.cold[c].dt_kn -= bond.kn_area;
+            contacts_.cold[c].dt_ks -= bond.ks_area;
+            bond.kn_area = bond.ks_area = bond.kn_inertia = 0.0;
+            bond.inertia = bond.radius = 0.0;
         }
     }
 }
@@ -859,16 +931,15 @@ EnergyLedger World::energy() const {
         if (!(b.fixed[i] & dof_rot)) e.kinetic += 0.5 * b.inertia[i] * b.omega[i] * (b.omega[i] + dt * aw);
         e.local_damping += b.e_local[i];
     }
-    for (const PairList* list : {&contacts_, &wall_contacts_}) {
-        for (std::size_t c = 0; c < list->size(); ++c) {
-            const ContactState& st = list->state[c];
-            e.strain_linear += linear_strain_energy(list->config[c], st);
-            e.strain_bond += bond_strain_energy(list->config[c], st);
-            e.dashpot += st.e_dashpot;
-            e.slip += st.e_slip;
-            e.bond_break += st.e_break;
-        }
-    }
+    auto add = [&e](const ContactConfig& cfg, const ContactState& st) {
+        e.strain_linear += linear_strain_energy(cfg, st);
+        e.strain_bond += bond_strain_energy(cfg, st);
+        e.dashpot += st.e_dashpot;
+        e.slip += st.e_slip;
+        e.bond_break += st.e_break;
+    };
+    for (std::size_t c = 0; c < contacts_.size(); ++c) add(contacts_.config(c), contacts_.state(c));
+    for (std::size_t c = 0; c < wall_contacts_.size(); ++c) add(wall_contacts_.config[c], wall_contacts_.state[c]);
     e.strain_linear += e_switch_pending_;
     e.dashpot += e_retired_dashpot_;
     e.slip += e_retired_slip_;
@@ -883,21 +954,20 @@ std::size_t World::memory_bytes() const {
     const Bodies& b = bodies_;
     std::size_t n = 0;
     b.for_each_array([&](const auto& v) { n += bytes(v); });
-    for (const auto* v : {&out_fx_, &out_fy_, &out_t1_, &out_t2_, &kn_sum_, &ks_sum_, &krot_sum_, &kn_raw_,
-                          &ks_raw_, &krot_raw_, &cn_sum_, &cs_sum_, &crot_sum_})
-        n += bytes(*v);
-    for (const PairList* l : {&contacts_, &wall_contacts_})
-        n += bytes(l->key) + bytes(l->config) + bytes(l->state);
+    for (const auto* v : {&out_fx_, &out_fy_, &out_t1_, &out_t2_}) n += bytes(*v);
+    n += contacts_.memory_bytes();
+    n += bytes(wall_contacts_.key) + bytes(wall_contacts_.config) + bytes(wall_contacts_.state);
+    n += bytes(switched_) + bytes(switched_overflow_) + bytes(constrained_);
     n += bytes(candidates_) + bytes(fresh_) + bytes(gather_) + bytes(gather_offset_);
     return n;
 }
 
 BondCounts World::bond_counts() const {
     BondCounts n;
-    for (const auto& st : contacts_.state) {
-        if (st.bond == BondState::bonded) ++n.intact;
-        else if (st.bond == BondState::broken_tension) ++n.broken_tension;
-        else if (st.bond == BondState::broken_shear) ++n.broken_shear;
+    for (const auto& h : contacts_.hot) {
+        if (h.bond_state == BondState::bonded) ++n.intact;
+        else if (h.bond_state == BondState::broken_tension) ++n.broken_tension;
+        else if (h.bond_state == BondState::broken_shear) ++n.broken_shear;
     }
     return n;
 }
@@ -916,7 +986,7 @@ std::vector<int> World::coordination() const {
     for (std::size_t c = 0; c < contacts_.size(); ++c) {
         const auto i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
         const bool touching = separation(i, j).norm() - bodies_.radius[i] - bodies_.radius[j] <= 0.0;
-        if (touching || contacts_.state[c].bond == BondState::bonded) {
+        if (touching || contacts_.bonded(c)) {
             ++z[i];
             ++z[j];
         }

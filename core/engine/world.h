@@ -31,6 +31,7 @@
 
 #include "core/engine/bodies.h"
 #include "core/engine/contact_model.h"
+#include "core/engine/contact_store.h"
 #include "core/engine/energy.h"
 #include "core/engine/neighbor_grid.h"
 #include "core/run_context.h"
@@ -103,15 +104,6 @@ struct WorldSettings {
     int guard_interval = 200;           // steps between NaN / blow-up checks
 };
 
-// One contact between two bodies (i < j) or a body and a wall.
-struct PairList {
-    std::vector<std::uint64_t> key;  // (i << 32) | j, sorted ascending
-    std::vector<ContactConfig> config;
-    std::vector<ContactState> state;
-    std::size_t size() const { return key.size(); }
-    void clear() { key.clear(); config.clear(); state.clear(); }
-};
-
 struct BondCounts {
     std::size_t intact = 0, broken_tension = 0, broken_shear = 0;
 };
@@ -156,7 +148,8 @@ public:
     double timestep() const { return dt_; }
     // Stable timestep estimate without the safety factor [s], and the dashpot ratio that sets it.
     double critical_timestep() const { return dt_critical_; }
-    const PairList& contacts() const { return contacts_; }
+    // Ball-ball contacts (compact layout; config(k) / state(k) give the exchange form).
+    const ContactStore& contacts() const { return contacts_; }
     const PairList& wall_contacts() const { return wall_contacts_; }
     EnergyLedger energy() const;
     BondCounts bond_counts() const;
@@ -174,7 +167,7 @@ public:
     // Drops all contact state and bonds (e.g. after genesis resizes everything).
     void clear_contacts();
     // Replaces the ball-ball contact list (keys sorted ascending, configs and states as saved
-    // from contacts()) and rebuilds around it: restores a saved specimen exactly.
+    // by contacts().to_pair_list()) and rebuilds around it: restores a saved specimen exactly.
     void restore_contacts(const PairList& contacts);
 
 private:
@@ -195,9 +188,10 @@ private:
     void wrap_periodic(std::uint32_t i);
     // Mass a contact's dashpot sees for body i [kg]: +inf when every DOF is fixed.
     double inertial_mass(std::uint32_t i) const;
-    void accumulate_retired(const ContactState& st);
-    template <class Mix>
-    void merge_candidates(PairList& list, bool keep_bonded, Mix&& mix);
+    template <class List>
+    void accumulate_retired(const List& list, std::size_t k);
+    template <class List, class Mix>
+    void merge_candidates(List& list, bool keep_bonded, Mix&& mix);
     void clear_broken_bond_configs();
 
     WorldSettings settings_;
@@ -207,7 +201,7 @@ private:
     std::vector<ForceDriver> force_drivers_;
     std::vector<Absorber> absorbers_;
 
-    PairList contacts_;       // ball-ball
+    ContactStore contacts_;   // ball-ball
     PairList wall_contacts_;  // (body << 32) | wall
     std::vector<std::uint64_t> fresh_;  // rebuild: keys of the pairs new to a list
     std::vector<std::uint64_t> candidates_;
@@ -224,7 +218,10 @@ private:
         double d_central;
         double e;  // [N] the correction force applied
     };
+    // Sized to the most contacts that ever switched in one step (not to the list): the force
+    // loop writes the first switched_.size() by slot, the rest into the overflow, merged after.
     std::vector<Switched> switched_;
+    std::vector<Switched> switched_overflow_;
     std::size_t n_switched_ = 0;
     double e_switch_pending_ = 0.0;  // [J] work the switching corrections do in the next step
     // CSR gather table: body b's contacts are gather_[offset_[b] .. offset_[b+1]), each entry
@@ -237,10 +234,6 @@ private:
     std::vector<double> constrained_fx_prev_, constrained_fy_prev_, constrained_t_prev_;
     std::vector<double> force_driver_prev_;  // [N] per driven body, x then y, flattened
     std::vector<double> absorber_prev_;      // [N] absorber force of the last step, x then y
-    // timestep scratch, per body
-    std::vector<double> kn_sum_, ks_sum_, krot_sum_;     // dashpot-inflated (PFC)
-    std::vector<double> kn_raw_, ks_raw_, krot_raw_;     // plain stiffness sums
-    std::vector<double> cn_sum_, cs_sum_, crot_sum_;     // dashpot coefficient sums
 
     double time_ = 0.0;
     std::uint64_t steps_ = 0;

@@ -30,10 +30,10 @@ std::uint64_t estimate_genesis_steps(const SpecimenDef& d) {
 }
 
 double mean_contact_stress(const World& w, double area) {
-    const PairList& c = w.contacts();
+    const ContactStore& c = w.contacts();
     double sum = 0.0;
     for (std::size_t k = 0; k < c.size(); ++k) {
-        const ContactState& st = c.state[k];
+        const ContactState& st = c.state(k);
         const double fn = st.fn + st.fdn + st.pb_fn;
         if (fn == 0.0) continue;
         sum += fn * w.separation(key_first(c.key[k]), key_second(c.key[k])).norm();

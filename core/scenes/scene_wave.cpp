@@ -105,10 +105,10 @@ double affine_p_modulus(const World& w, double area) {
         const double len2 = l.dot(l);
         if (len2 <= 0.0) continue;
         const double ny2 = l.y * l.y / len2, nx2 = l.x * l.x / len2;
-        const bool active = c.state[k].bond == BondState::bonded || c.state[k].fn > 0.0;
+        const bool active = c.state(k).bond == BondState::bonded || c.state(k).fn > 0.0;
         if (!active) continue;
-        m += len2 * ((c.config[k].kn + c.config[k].pb_kn_area) * ny2 * ny2 +
-                     (c.config[k].ks + c.config[k].pb_ks_area) * nx2 * ny2);
+        m += len2 * ((c.config(k).kn + c.config(k).pb_kn_area) * ny2 * ny2 +
+                     (c.config(k).ks + c.config(k).pb_ks_area) * nx2 * ny2);
     }
     return m / area;
 }
@@ -122,11 +122,11 @@ ContactMeans contact_means(const World& w) {
     std::size_t n = 0;
     const auto& c = w.contacts();
     for (std::size_t k = 0; k < c.size(); ++k) {
-        if (!(c.state[k].bond == BondState::bonded || c.state[k].fn > 0.0)) continue;
-        m.kn += c.config[k].kn + c.config[k].pb_kn_area;
-        m.ks += c.config[k].ks + c.config[k].pb_ks_area;
-        m.cn += c.config[k].cn;
-        m.cs += c.config[k].cs;
+        if (!(c.state(k).bond == BondState::bonded || c.state(k).fn > 0.0)) continue;
+        m.kn += c.config(k).kn + c.config(k).pb_kn_area;
+        m.ks += c.config(k).ks + c.config(k).pb_ks_area;
+        m.cn += c.config(k).cn;
+        m.cs += c.config(k).cs;
         ++n;
     }
     if (n) {
@@ -146,8 +146,8 @@ std::pair<double, double> strain_energy_split(const World& w) {
     double en = 0.0, es = 0.0;
     const auto& c = w.contacts();
     for (std::size_t k = 0; k < c.size(); ++k) {
-        const ContactConfig& g = c.config[k];
-        const ContactState& s = c.state[k];
+        const ContactConfig& g = c.config(k);
+        const ContactState& s = c.state(k);
         if (g.kn > 0.0) en += 0.5 * s.fn * s.fn / g.kn;
         if (g.ks > 0.0) es += 0.5 * s.fs * s.fs / g.ks;
         if (s.bond == BondState::bonded) {
@@ -166,10 +166,10 @@ double tau_n_per_unit_beta(const World& w) {
     double sum = 0.0;
     std::size_t n = 0;
     for (std::size_t k = 0; k < c.size(); ++k) {
-        if (!(c.state[k].bond == BondState::bonded || c.state[k].fn > 0.0)) continue;
+        if (!(c.state(k).bond == BondState::bonded || c.state(k).fn > 0.0)) continue;
         const auto i = key_first(c.key[k]), j = key_second(c.key[k]);
         const double mc = b.mass[i] * b.mass[j] / (b.mass[i] + b.mass[j]);
-        sum += 2.0 * std::sqrt(mc * c.config[k].kn) / (c.config[k].kn + c.config[k].pb_kn_area);
+        sum += 2.0 * std::sqrt(mc * c.config(k).kn) / (c.config(k).kn + c.config(k).pb_kn_area);
         ++n;
     }
     return n ? sum / static_cast<double>(n) : 0.0;
@@ -450,7 +450,7 @@ class OpenedContacts {
 public:
     explicit OpenedContacts(const World& w) {
         for (std::size_t k = 0; k < w.contacts().size(); ++k)
-            if (w.contacts().state[k].fn > 0.0) touching0_.push_back(w.contacts().key[k]);
+            if (w.contacts().state(k).fn > 0.0) touching0_.push_back(w.contacts().key[k]);
         opened_.assign(touching0_.size(), 0);
     }
     void mark(const World& w) {
@@ -459,7 +459,7 @@ public:
         for (std::size_t k = 0; k < c.size() && a < touching0_.size(); ++k) {
             while (a < touching0_.size() && touching0_[a] < c.key[k]) opened_[a++] = 1;  // left the list
             if (a < touching0_.size() && touching0_[a] == c.key[k]) {
-                if (c.state[k].fn <= 0.0) opened_[a] = 1;
+                if (c.state(k).fn <= 0.0) opened_[a] = 1;
                 ++a;
             }
         }

@@ -91,15 +91,15 @@ double force_ratio(const World& w) {
     for (std::size_t i = 0; i < b.size(); ++i) fu += std::hypot(b.fx[i], b.fy[i]);
     double fc = 0.0;
     std::size_t m = 0;
-    for (const PairList* l : {&w.contacts(), &w.wall_contacts()}) {
-        for (const ContactState& st : l->state) {
-            const double f = std::abs(st.fn + st.fdn + st.pb_fn) + std::abs(st.fs + st.fds + st.pb_fs);
-            if (f > 0.0) {
-                fc += f;
-                ++m;
-            }
+    auto add = [&](const ContactState& st) {
+        const double f = std::abs(st.fn + st.fdn + st.pb_fn) + std::abs(st.fs + st.fds + st.pb_fs);
+        if (f > 0.0) {
+            fc += f;
+            ++m;
         }
-    }
+    };
+    for (std::size_t k = 0; k < w.contacts().size(); ++k) add(w.contacts().state(k));
+    for (const ContactState& st : w.wall_contacts().state) add(st);
     if (m == 0 || b.size() == 0) return 0.0;
     return (fu / static_cast<double>(b.size())) / (fc / static_cast<double>(m));
 }
@@ -330,10 +330,10 @@ std::size_t Genesis::Tiles::of(double x, double y) const {
 std::vector<double> Genesis::tile_stresses(const Tiles& t) const {
     // Mean contact stress per tile: contacts binned by their midpoint.
     std::vector<double> sum(t.nx * t.ny, 0.0);
-    const PairList& c = world_.contacts();
+    const ContactStore& c = world_.contacts();
     const Bodies& b = world_.bodies();
     for (std::size_t k = 0; k < c.size(); ++k) {
-        const ContactState& st = c.state[k];
+        const ContactState& st = c.state(k);
         const double fn = st.fn + st.fdn + st.pb_fn;
         if (fn == 0.0) continue;
         const auto i = key_first(c.key[k]), j = key_second(c.key[k]);
@@ -427,7 +427,7 @@ std::vector<int> Genesis::contact_counts() const {
     const double tol = contact_tolerance();
     const Bodies& b = world_.bodies();
     std::vector<int> z(b.size(), 0);
-    const PairList& c = world_.contacts();
+    const ContactStore& c = world_.contacts();
     for (std::size_t k = 0; k < c.size(); ++k) {
         const auto i = key_first(c.key[k]), j = key_second(c.key[k]);
         if (world_.separation(i, j).norm() - b.radius[i] - b.radius[j] <= tol) {
@@ -471,7 +471,7 @@ void Genesis::eliminate_floaters() {
         std::vector<std::vector<double>> need(b.size());  // radius that would touch each neighbour
         std::vector<char> is_floater(b.size(), 0);
         for (int i : f) is_floater[static_cast<std::size_t>(i)] = 1;
-        const PairList& cl = world_.contacts();
+        const ContactStore& cl = world_.contacts();
         for (std::size_t k = 0; k < cl.size(); ++k) {
             const auto i = key_first(cl.key[k]), j = key_second(cl.key[k]);
             if (!is_floater[i] && !is_floater[j]) continue;
@@ -567,7 +567,7 @@ void Genesis::bond_and_release(Specimen& out) {
     out.stats.grain_density = grain_density_;
     out.stats.steps = world_.step_count();
     out.bodies = world_.bodies();
-    out.contacts = world_.contacts();
+    out.contacts = world_.contacts().to_pair_list();
 }
 
 Specimen Genesis::run() {

@@ -44,7 +44,7 @@ TEST(BondedPair, TensionForceIsLinearAndBreaksAtTensileStrength) {
     for (int k = 0; k < 4000 && stretch_at_break < 0.0; ++k) {
         w.step(ctx);
         const double stretch = w.bodies().x[1] - w.bodies().x[0] - 2.0 * r;
-        const ContactState& st = w.contacts().state[0];
+        const ContactState& st = w.contacts().state(0);
         if (st.bond == BondState::bonded && k % 100 == 50) {
             // force = kbar_n Abar * stretch (tension: pb_fn negative)
             EXPECT_NEAR(-st.pb_fn, kbar_n() * area() * stretch, 1e-9 * kbar_n() * area() * s_break);
@@ -75,7 +75,7 @@ TEST(BondedPair, ShearBreaksAtCohesionMinusTensionTimesTanPhi) {
     double s_at_break = -1.0;
     for (int k = 0; k < 4000 && s_at_break < 0.0; ++k) {
         w.step(ctx);
-        if (w.contacts().state[0].bond == BondState::broken_shear) s_at_break = v * w.time();
+        if (w.contacts().state(0).bond == BondState::broken_shear) s_at_break = v * w.time();
     }
     ASSERT_GT(s_at_break, 0.0);
     EXPECT_NEAR(s_at_break, s_break, 0.005 * s_break);
@@ -92,7 +92,7 @@ TEST(BondedPair, BendingMomentIsKbarNTimesIbarTimesRotation) {
     w.run(1000, ctx);
     const double dtheta = 1.0 * w.time();
     const double inertia = 2.0 / 3.0 * r * r * r;
-    EXPECT_NEAR(-w.contacts().state[0].pb_m, kbar_n() * inertia * dtheta, 1e-9 * kbar_n() * inertia * dtheta);
+    EXPECT_NEAR(-w.contacts().state(0).pb_m, kbar_n() * inertia * dtheta, 1e-9 * kbar_n() * inertia * dtheta);
 }
 
 TEST(BondedPair, BrokenBondLeavesOnlyTheNoTensionFrictionalContact) {

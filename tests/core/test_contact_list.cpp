@@ -33,7 +33,7 @@ TEST(ContactList, StaysSortedAndCompleteThroughRebuilds) {
     const std::uint64_t before = w.rebuild_count();
     for (int round = 0; round < 4; ++round) {
         w.run(500, ctx);
-        const PairList& c = w.contacts();
+        const ContactStore& c = w.contacts();
         for (std::size_t k = 1; k < c.size(); ++k) ASSERT_LT(c.key[k - 1], c.key[k]) << "round " << round;
         std::set<std::uint64_t> listed(c.key.begin(), c.key.end());
         const Bodies& b = w.bodies();

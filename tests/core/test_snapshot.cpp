@@ -29,8 +29,10 @@ TEST(Snapshot, CopiesDisksLoadsAndBondsOfAWorld) {
         EXPECT_DOUBLE_EQ(s.radius[i], w.bodies().radius[i]);
         load += s.contact_force[i];
     }
-    for (const auto& st : w.contacts().state)
+    for (std::size_t k = 0; k < w.contacts().size(); ++k) {
+        const ContactState st = w.contacts().state(k);
         expected += 2.0 * std::hypot(st.fn + st.fdn + st.pb_fn, st.fs + st.fds + st.pb_fs);  // both ends
+    }
     EXPECT_GT(expected, 0.0);
     EXPECT_NEAR(load, expected, 1e-12 * expected);
     const BondCounts a = s.bond_counts(), b = w.bond_counts();

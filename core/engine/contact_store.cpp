@@ -1,0 +1,165 @@
+#include "core/engine/contact_store.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace demcal {
+
+ModelConstants ModelConstants::of(const ContactModelDef& m) {
+    ModelConstants c;
+    c.fric = m.linear.fric;
+    // the same expression install_bond uses, so the value is the one a ContactConfig held
+    c.pb_tan_fa = std::tan(m.bond.pb_fa * std::numbers::pi / 180.0);
+    c.pb_mcf = m.bond.pb_mcf;
+    c.dp_mode = static_cast<std::uint8_t>(m.linear.dp_mode);
+    c.lin_mode = static_cast<std::uint8_t>(m.linear.lin_mode);
+    return c;
+}
+
+ContactConfig ContactStore::config(std::size_t k) const {
+    const ContactHot& h = hot[k];
+    ContactConfig c;
+    c.kn = h.kn;
+    c.ks = h.ks;
+    c.cn = h.cn;
+    c.cs = h.cs;
+    c.fric = model.fric;
+    c.dt_kn = cold[k].dt_kn;
+    c.dt_ks = cold[k].dt_ks;
+    c.dp_mode = model.dp_mode;
+    c.lin_mode = model.lin_mode;
+    if (h.bond != no_bond) {
+        const BondRecord& b = bonds[h.bond];
+        c.pb_kn_area = b.kn_area;
+        c.pb_ks_area = b.ks_area;
+        c.pb_kn_inertia = b.kn_inertia;
+        c.pb_radius = b.radius;
+        c.pb_area = 2.0 * b.radius;
+        c.pb_inertia = b.inertia;
+        c.pb_ten = b.ten;
+        c.pb_coh = b.coh;
+        c.pb_tan_fa = model.pb_tan_fa;
+        c.pb_mcf = model.pb_mcf;
+    }
+    return c;
+}
+
+ContactState ContactStore::state(std::size_t k) const {
+    const ContactHot& h = hot[k];
+    ContactState s;
+    s.fn = h.fn;
+    s.fs = h.fs;
+    s.fdn = h.fdn;
+    s.fds = h.fds;
+    if (h.bond != no_bond) {
+        s.pb_fn = bonds[h.bond].fn;
+        s.pb_fs = bonds[h.bond].fs;
+        s.pb_m = bonds[h.bond].m;
+    }
+    s.e_dashpot = h.e_dashpot;
+    s.e_slip = h.e_slip;
+    s.e_break = cold[k].e_break;
+    s.bond = h.bond_state;
+    s.slipping = h.slipping;
+    s.touching = h.touching;
+    s.carried = h.carried;
+    return s;
+}
+
+void ContactStore::set(std::size_t k, const ContactConfig& cfg, const ContactState& st) {
+    ContactHot& h = hot[k];
+    h.kn = cfg.kn;
+    h.ks = cfg.ks;
+    h.cn = cfg.cn;
+    h.cs = cfg.cs;
+    h.fn = st.fn;
+    h.fs = st.fs;
+    h.fdn = st.fdn;
+    h.fds = st.fds;
+    h.e_dashpot = st.e_dashpot;
+    h.e_slip = st.e_slip;
+    h.carried = st.carried;
+    h.bond_state = st.bond;
+    h.slipping = st.slipping;
+    h.touching = st.touching;
+    cold[k] = {cfg.dt_kn, cfg.dt_ks, st.e_break};
+    if (st.bond == BondState::none) {
+        h.bond = no_bond;
+        return;
+    }
+    if (h.bond == no_bond) {
+        h.bond = static_cast<std::uint32_t>(bonds.size());
+        bonds.emplace_back();
+    }
+    bonds[h.bond] = {cfg.pb_kn_area, cfg.pb_ks_area, cfg.pb_kn_inertia, cfg.pb_radius, cfg.pb_inertia,
+                     cfg.pb_ten,     cfg.pb_coh,     st.pb_fn,          st.pb_fs,      st.pb_m};
+}
+
+void ContactStore::init_entry(std::size_t k, std::uint64_t pair, const ContactConfig& cfg) {
+    key[k] = pair;
+    hot[k] = ContactHot{};
+    hot[k].kn = cfg.kn;
+    hot[k].ks = cfg.ks;
+    hot[k].cn = cfg.cn;
+    hot[k].cs = cfg.cs;
+    cold[k] = {cfg.dt_kn, cfg.dt_ks, 0.0};
+}
+
+PairList ContactStore::to_pair_list() const {
+    PairList l;
+    l.key = key;
+    l.config.reserve(size());
+    l.state.reserve(size());
+    for (std::size_t k = 0; k < size(); ++k) {
+        l.config.push_back(config(k));
+        l.state.push_back(state(k));
+    }
+    return l;
+}
+
+void ContactStore::assign(const PairList& list) {
+    clear();
+    key = list.key;
+    resize(list.size());
+    for (std::size_t k = 0; k < list.size(); ++k) set(k, list.config[k], list.state[k]);
+    bonds.shrink_to_fit();
+}
+
+void ContactStore::repack_bonds() {
+    bool in_order = true;
+    std::uint32_t next = 0;
+    for (const ContactHot& h : hot) {
+        if (h.bond == no_bond) continue;
+        if (h.bond < next) {
+            in_order = false;
+            break;
+        }
+        next = h.bond + 1;
+    }
+    std::uint32_t w = 0;
+    if (in_order) {
+        // the write index never passes the read index
+        for (ContactHot& h : hot) {
+            if (h.bond == no_bond) continue;
+            if (h.bond != w) bonds[w] = bonds[h.bond];
+            h.bond = w++;
+        }
+        bonds.resize(w);
+        return;
+    }
+    std::vector<BondRecord> packed;
+    packed.reserve(bonds.size());
+    for (ContactHot& h : hot) {
+        if (h.bond == no_bond) continue;
+        packed.push_back(bonds[h.bond]);
+        h.bond = w++;
+    }
+    bonds.swap(packed);
+}
+
+std::size_t ContactStore::memory_bytes() const {
+    return key.capacity() * sizeof(key[0]) + hot.capacity() * sizeof(ContactHot) +
+           cold.capacity() * sizeof(ContactCold) + bonds.capacity() * sizeof(BondRecord);
+}
+
+}  // namespace demcal
