@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 
@@ -46,6 +47,12 @@ TEST(WaveSeedsSlow, EveryResultBoundsItsNumericalErrorAndExplainsNegativeEta) {
         ASSERT_TRUE(d["numerical_energy_error"].is_number()) << seed;
         ASSERT_TRUE(d["reflected_share_at_gauges"].is_number()) << seed;
         const double eta_e = r["eta_energy_mean"], eta_p = r["eta_peak_mean"];
+        // the README's "eta over seeds" table is these lines
+        std::printf("[ seed %d ] eta_energy %.4f %% eta_peak %.4f %% C_p %.0f m/s numerical_error %.2e "
+                    "reflected_share %.2e superposition_bound %.4f energy_left %.4f\n",
+                    seed, 100.0 * eta_e, 100.0 * eta_p, r["cp_m_s"].get<double>(),
+                    d["numerical_energy_error"].get<double>(), d["reflected_share_at_gauges"].get<double>(),
+                    d["superposition_bound"].get<double>(), d["reflected_energy_fraction"].get<double>());
         EXPECT_LT(std::abs(d["numerical_energy_error"].get<double>()), 0.1 * std::abs(eta_e)) << "seed " << seed;
         EXPECT_GE(d["reflected_share_at_gauges"].get<double>(), 0.0);
         for (auto [name, eta] : {std::pair{"eta_energy_mean", eta_e}, std::pair{"eta_peak_mean", eta_p}}) {
@@ -73,7 +80,7 @@ const demcal::WaveResult& scaled_run(double s, double beta_n) {
     d.frequency = 400.0;
     d.measure_cs = false;
     d.density_scale = s;
-    d.model.linear.dp_nratio = beta_n;
+    d.specimen.model.linear.dp_nratio = beta_n;
     return runs.emplace(std::make_pair(s, beta_n), demcal::run_wave(d, one_thread())).first->second;
 }
 
@@ -96,13 +103,19 @@ TEST(DensityScaleSlow, CpFallsAsOneOverRootSAndTheKnobIsWarned) {
 }
 
 // The criterion: the dashpots' share of eta (eta(0.5) - eta(0)) grows with s as the
-// Kelvin-Voigt estimator on the scaled masses says, within 10 %. NOT MET, so disabled with the
-// figures (run with --gtest_also_run_disabled_tests): on this strip the measured increment
-// grows x12.4 at s = 16 where Kelvin-Voigt predicts x14.1 (-12 %); s = 4 is within 10 %.
-TEST(DensityScaleSlow, DISABLED_DashpotIncrementFollowsKelvinVoigt) {
+// Kelvin-Voigt estimator on the scaled masses says, within 10 %. The estimator is the one on the
+// spectrum each gauge pair's first gauge recorded (theory.kv_eta_energy_at_gauges): uniform
+// density scaling is the unscaled model at frequency f sqrt(s) (time t / sqrt(s)), so at s = 16
+// the 400 Hz pulse is a 1600 Hz one, 35 disks per wavelength, and loses its high frequencies on
+// the way (<omega^2> at L7 20 % below the source's at dp_nratio 0, 35 % at 0.5). Against the
+// source spectrum (theory.kv_eta_energy) the same runs gave x10.5 measured against x14.1
+// predicted (-25 %); against the recorded spectra x10.5 against x11.4 (-7 %); s = 4: -1 %.
+TEST(DensityScaleSlow, DashpotIncrementFollowsKelvinVoigt) {
     auto increment = [](double s) { return scaled_run(s, 0.5).eta_energy_mean - scaled_run(s, 0.0).eta_energy_mean; };
     auto kv_increment = [](double s) {
-        return scaled_run(s, 0.5).theory.kv_eta_energy - scaled_run(s, 0.0).theory.kv_eta_energy;
+        const auto &a = scaled_run(s, 0.5).theory.kv_eta_energy_at_gauges, &z = scaled_run(s, 0.0).theory.kv_eta_energy_at_gauges;
+        EXPECT_TRUE(a && z) << "s = " << s;
+        return a && z ? *a - *z : 0.0;
     };
     for (double s : {4.0, 16.0}) {
         const double measured = increment(s) / increment(1.0), predicted = kv_increment(s) / kv_increment(1.0);
