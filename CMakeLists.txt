@@ -47,6 +47,10 @@ add_library(demcal_warnings INTERFACE)
 target_compile_options(demcal_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${DEMCAL_WERROR}>:-Werror>)
 
+# The sanitizer build is compiled without optimisation (-O0, line tables only): instrumented -O2
+# code of the header-heavy layers (Beast, nlohmann-json, GoogleTest) costs 4-7x the compile time
+# of -O0 for no extra checking. The core's loops keep -O1 (core/CMakeLists.txt) so its unit tests
+# stay quick under ASan.
 if(DEMCAL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -9,8 +9,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+#   Under DEMCAL_SANITIZE an executable labelled slow or integration is not built at all: the
+#   sanitizer run skips those labels, and compiling them instrumented was a third of CI's time.
+#   Guard anything that refers to such a target with if(DEMCAL_FULL_TESTS).
+if(DEMCAL_SANITIZE)
+  set(DEMCAL_FULL_TESTS OFF)
+else()
+  set(DEMCAL_FULL_TESTS ON)
+endif()
+
 function(demcal_add_test name)
   cmake_parse_arguments(T "ONE_PROCESS" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT DEMCAL_FULL_TESTS AND ("slow" IN_LIST T_LABELS OR "integration" IN_LIST T_LABELS))
+    return()
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main demcal_warnings)

@@ -4,8 +4,10 @@ demcal_add_test(test_client_unit
   SOURCES test_client_unit.cpp
   LIBS demcal_client_lib)
 
-demcal_add_test(test_cli_live
-  SOURCES test_cli_live.cpp
-  LIBS demcal_client_lib
-  LABELS integration)
-add_dependencies(test_cli_live demcal demcal-server fake_runner)
+if(DEMCAL_FULL_TESTS)
+  demcal_add_test(test_cli_live
+    SOURCES test_cli_live.cpp
+    LIBS demcal_client_lib
+    LABELS integration)
+  add_dependencies(test_cli_live demcal demcal-server fake_runner)
+endif()
