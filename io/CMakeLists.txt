@@ -7,6 +7,7 @@ add_library(demcal_io STATIC
   ucs_json.cpp
   job.cpp
   param_table.cpp
+  platen_loading_rows.cpp
   json_reader.cpp
   model_json.cpp
   provenance.cpp

@@ -20,18 +20,6 @@ namespace demcal::io {
 
 namespace {
 
-// The static tests describe the inputs they share with ucs (their own keys are in io/static_json.h).
-json describe_biaxial() {
-    json d = describe_ucs();
-    d.erase("lateral_method");
-    return d;
-}
-json describe_brazilian() {
-    json d = describe_biaxial();
-    for (const char* k : {"width", "height", "modulus_method"}) d.erase(k);
-    return d;
-}
-
 // One row per scene kind: how to resolve (validate + defaults), cost and run it.
 struct SceneEntry {
     SceneInfo info;
@@ -111,8 +99,7 @@ const std::vector<SceneEntry>& table() {
           "and a quasi-static check.",
           false},
          resolve_ucs, describe_ucs, cost_ucs, run_ucs_json, nullptr},
-        // -- biaxial, brazilian and calibrate_static rows (io/static_json.h: the keys shared with
-        //    ucs through its table, their own keys in the older reader style; described: the shared) --
+        // -- biaxial, brazilian and calibrate_static rows (io/static_json.h) --
         {{"biaxial", "Biaxial compression test",
           "Servo side walls hold each confining stress (default 1, 5, 10 MPa) while the platens load at the "
           "UCS strain rate past the peak: peak deviator, E, nu and the curve per confinement; the "
@@ -129,7 +116,7 @@ const std::vector<SceneEntry>& table() {
           "E, nu, friction angle and tensile strength match targets: scaling laws first, then damped Newton "
           "steps on log-parameters with a Jacobian from the runs made; ucs, biaxial and brazilian children.",
           true},
-         resolve_calibrate_static, describe_ucs, cost_calibrate_static, nullptr, plan_calibrate_static},
+         resolve_calibrate_static, describe_calibrate_static, cost_calibrate_static, nullptr, plan_calibrate_static},
         // -- wave, sweep and calibrate rows (io/wave_json.h) --
         {{"wave", "Elastic P-wave test",
           "A 1 - cos velocity pulse through a bonded model (chain, periodic strip or the paper's "

@@ -1,10 +1,12 @@
 #include "io/static_json.h"
 
 #include <cmath>
+#include <map>
 
 #include "core/error.h"
 #include "io/genesis_json.h"
 #include "io/model_json.h"
+#include "io/platen_loading_rows.h"
 #include "io/ucs_json.h"
 
 namespace demcal::io {
@@ -13,128 +15,110 @@ using nlohmann::json;
 
 namespace {
 
-std::vector<double> number_list(ObjectReader& r, const std::string& key, std::vector<double> fallback) {
-    const json* v = r.get(key);
-    if (!v) return fallback;
-    if (!v->is_array()) throw InputError(r.pointer(key), "must be a list of numbers");
-    std::vector<double> out;
-    for (std::size_t k = 0; k < v->size(); ++k) out.push_back(as_number((*v)[k], r.pointer(key) + "/" + std::to_string(k)));
-    return out;
-}
-
-// The keys a static test shares with `ucs` (fidelity, specimen, model, loading, packing,
-// include_curve) are read by the ucs descriptor table; `own` lists the scene's other keys.
-UcsDef common_from(const json& params, const std::vector<std::string>& own, json& rest_own, bool* curve) {
-    if (!params.is_object()) throw InputError("", "params must be a JSON object");
-    json common = params;
-    rest_own = json::object();
-    for (const auto& k : own)
-        if (common.contains(k)) {
-            rest_own[k] = common[k];
-            common.erase(k);
-        }
-    UcsOutput out;
-    const UcsDef u = ucs_def_from_json(common, &out);
-    if (curve) *curve = out.curve;
-    return u;
-}
-
-template <class Def>
-void take_loading(const UcsDef& u, const json& params, Def& d) {
-    d.fidelity = u.fidelity;
-    d.specimen = u.specimen;
-    d.local_damping = u.local_damping;
-    d.platen_emod = u.platen_emod;
-    d.strain_rate = u.strain_rate;
-    d.ramp_fraction = u.ramp_fraction;
-    if (params.contains("stop_fraction")) d.stop_fraction = u.stop_fraction;  // else the scene's default
-    if (params.contains("max_strain")) d.max_strain = u.max_strain;
-    d.history_interval = u.history_interval;
-    d.density_scale = u.density_scale;
-    d.timestep_safety = u.timestep_safety;
-    d.packing = u.packing;
-}
-
-template <class Def>
-json common_to_json(const Def& d, bool curve) {
-    UcsDef u = ucs_preset(d.fidelity);
-    u.specimen = d.specimen;
-    u.local_damping = d.local_damping;
-    u.platen_emod = d.platen_emod;
-    u.strain_rate = d.strain_rate;
-    u.ramp_fraction = d.ramp_fraction;
-    u.stop_fraction = d.stop_fraction;
-    u.max_strain = d.max_strain;
-    u.history_interval = d.history_interval;
-    u.density_scale = d.density_scale;
-    u.timestep_safety = d.timestep_safety;
-    u.packing = d.packing;
-    json o = ucs_def_to_json(u, UcsOutput{curve});
-    o.erase("lateral_method");
-    o["seeds"] = d.seeds;
-    return o;
-}
-
 json counts(const BondCounts& c) { return {{"tension", c.broken_tension}, {"shear", c.broken_shear}}; }
 
+// The specimen keys of the static tests: ucs's, through the scene's def.specimen.
+template <class P>
+Table<P> specimen_rows(const std::vector<std::string>& except = {}) {
+    using R = Rows<P>;
+    return concat<P>({
+        {R::template choice<Fidelity>(rows::fidelity("the preset: the paper's specimen (paper, standard) or a small fast one"),
+                                      [](P& p) -> Fidelity& { return p.def.fidelity; }, fidelity_names())},
+        rows_except(R::template embed<SpecimenDef>(specimen_table(), [](P& p) -> SpecimenDef& { return p.def.specimen; }),
+                    except),
+    });
+}
+
+// ---- biaxial ------------------------------------------------------------------------------------
+
+struct BiaxialParams {
+    BiaxialDef def;
+    UcsOutput output;
+    std::optional<std::int64_t> seed_count;
+};
+
+Table<BiaxialParams> make_biaxial_table() {
+    using R = Rows<BiaxialParams>;
+    return concat<BiaxialParams>({
+        specimen_rows<BiaxialParams>(),
+        platen_loading_rows<BiaxialParams>(),
+        {
+            modulus_method_row<BiaxialParams>(),
+            R::number_list({"confining_pa", "Pa", Range{0.0, 1e9, true, false},
+                            "confining stress sigma_3 of each test (one test per value; >= 2 for a friction angle)"},
+                           [](auto& p) -> auto& { return p.def.confining_pa; }, 16),
+            R::number({"side_wall_emod", "Pa", Range{0.0, 1e13, true, false}, "side wall effective modulus"},
+                      [](auto& p) -> auto& { return p.def.side_wall_emod; }),
+            R::number({"servo_relaxation", "-", Range{0.0, 1.0, true, false},
+                       "fraction of a side wall's stress error its servo corrects per step"},
+                      [](auto& p) -> auto& { return p.def.servo_relaxation; }),
+            R::number({"confine_tolerance", "-", Range{0.0, 0.5, true, true},
+                       "relative wall stress error that ends the confinement stage"},
+                      [](auto& p) -> auto& { return p.def.confine_tolerance; }),
+            R::integer<int>({"confine_max_steps", "steps", Range{100.0, 1e7}, "step budget of the confinement stage"},
+                            [](auto& p) -> auto& { return p.def.confine_max_steps; }),
+        },
+    });
+}
+
+const Table<BiaxialParams>& biaxial_table() {
+    static const Table<BiaxialParams> t = make_biaxial_table();
+    return t;
+}
+
+// ---- brazilian ----------------------------------------------------------------------------------
+
+struct BrazilianParams {
+    BrazilianDef def;
+    UcsOutput output;
+    std::optional<std::int64_t> seed_count;
+};
+
+Table<BrazilianParams> make_brazilian_table() {
+    using R = Rows<BrazilianParams>;
+    return concat<BrazilianParams>({
+        specimen_rows<BrazilianParams>({"width", "height"}),  // the disk's diameter sets both
+        platen_loading_rows<BrazilianParams>(),
+        {
+            R::number({"diameter", "m", Range{0.0, 100.0, true, false},
+                       "nominal disk diameter D (carved from a square packing of side D)"},
+                      [](auto& p) -> auto& { return p.def.diameter; }),
+            R::integer<int>({"relax_steps", "steps", Range{0.0, 1e7}, "free relaxation of the carved disk before loading"},
+                            [](auto& p) -> auto& { return p.def.relax_steps; }),
+        },
+    });
+}
+
+const Table<BrazilianParams>& brazilian_table() {
+    static const Table<BrazilianParams> t = make_brazilian_table();
+    return t;
+}
 
 }  // namespace
-
-// ---- shared keys --------------------------------------------------------------------------------
-
-std::vector<std::uint64_t> read_seeds(ObjectReader& r, std::uint64_t base) {
-    std::vector<std::uint64_t> seeds;
-    const json* list = r.get("seeds");
-    const json* count = r.get("seed_count");
-    if (list && count) throw InputError("/seed_count", "give either seeds or seed_count, not both");
-    if (list) {
-        if (!list->is_array() || list->size() > 64) throw InputError("/seeds", "must be a list of at most 64 seeds");
-        for (std::size_t k = 0; k < list->size(); ++k) {
-            const json& v = (*list)[k];
-            if (!v.is_number_integer() || v.get<std::int64_t>() < 0)
-                throw InputError("/seeds/" + std::to_string(k), "must be an integer >= 0");
-            seeds.push_back(v.get<std::uint64_t>());
-        }
-    }
-    if (count) {
-        const std::int64_t n = r.integer("seed_count", 1, 1, 64);
-        for (std::int64_t k = 0; k < n; ++k) seeds.push_back(base + static_cast<std::uint64_t>(k));
-    }
-    return seeds;
-}
 
 json spread_to_json(const Spread& s) { return {{"mean", s.mean}, {"sd", s.sd}, {"n", s.n}}; }
 
 // ---- biaxial ------------------------------------------------------------------------------------
 
 BiaxialDef biaxial_def_from_json(const json& params, bool* curve) {
-    json own;
-    const UcsDef u = common_from(params, {"confining_pa", "side_wall_emod", "servo_relaxation", "confine_tolerance",
-                                          "confine_max_steps", "seeds", "seed_count"}, own, curve);
-    BiaxialDef d = biaxial_preset(u.fidelity);
-    take_loading(u, params, d);
-    d.modulus = u.modulus;
-    ObjectReader r(own, "");
-    d.confining_pa = number_list(r, "confining_pa", d.confining_pa);
-    d.side_wall_emod = r.number("side_wall_emod", d.side_wall_emod);
-    d.servo_relaxation = r.number("servo_relaxation", d.servo_relaxation);
-    d.confine_tolerance = r.number("confine_tolerance", d.confine_tolerance);
-    d.confine_max_steps = static_cast<int>(r.integer("confine_max_steps", d.confine_max_steps, 100, 10'000'000));
-    d.seeds = read_seeds(r, d.specimen.seed);
-    r.finish();
-    validate(d);
-    return d;
+    FieldErrors errors;
+    BiaxialParams p{biaxial_preset(read_fidelity(params, Fidelity::paper, errors)), {}, {}};
+    read_object(biaxial_table(), params, "", p, errors, {"fidelity"});
+    apply_seed_count(p.def.seeds, p.seed_count, p.def.specimen.seed, params, errors);
+    core_validate(errors, [&] { validate(p.def); });
+    throw_if_any(errors);
+    if (curve) *curve = p.output.curve;
+    return p.def;
 }
 
 json biaxial_def_to_json(const BiaxialDef& d, bool curve) {
-    json o = common_to_json(d, curve);
-    o["modulus_method"] = to_string(d.modulus);
-    o["confining_pa"] = d.confining_pa;
-    o["side_wall_emod"] = d.side_wall_emod;
-    o["servo_relaxation"] = d.servo_relaxation;
-    o["confine_tolerance"] = d.confine_tolerance;
-    o["confine_max_steps"] = d.confine_max_steps;
+    json o = json::object();
+    write_object(biaxial_table(), BiaxialParams{d, UcsOutput{curve}, {}}, o);
     return o;
+}
+
+json describe_biaxial() {
+    return describe_inputs(biaxial_table(), BiaxialParams{biaxial_preset(Fidelity::paper), {}, {}});
 }
 
 json biaxial_result_to_json(const BiaxialResult& r, bool curve) {
@@ -196,31 +180,28 @@ json run_biaxial_json(const json& p, const RunContext& ctx) {
 // ---- brazilian ----------------------------------------------------------------------------------
 
 BrazilianDef brazilian_def_from_json(const json& params, bool* curve) {
-    if (params.is_object() && (params.contains("width") || params.contains("height")))
-        throw InputError(params.contains("width") ? "/width" : "/height", "is the disk's diameter here: set diameter");
-    json own;
-    const UcsDef u = common_from(params, {"diameter", "relax_steps", "seeds", "seed_count"}, own, curve);
-    BrazilianDef d = brazilian_preset(u.fidelity);
-    const double diameter = d.diameter;
-    take_loading(u, params, d);
-    ObjectReader r(own, "");
-    d.diameter = r.number("diameter", diameter);
-    d.specimen.width = d.specimen.height = d.diameter;
-    d.relax_steps = static_cast<int>(r.integer("relax_steps", d.relax_steps, 0, 10'000'000));
-    d.seeds = read_seeds(r, d.specimen.seed);
-    r.finish();
-    validate(d);
-    return d;
+    FieldErrors errors;
+    BrazilianParams p{brazilian_preset(read_fidelity(params, Fidelity::paper, errors)), {}, {}};
+    for (const char* k : {"width", "height"})
+        if (params.is_object() && params.contains(k))
+            errors.push_back({std::string("/") + k, "is the disk's diameter here: set diameter"});
+    read_object(brazilian_table(), params, "", p, errors, {"fidelity", "width", "height"});
+    apply_seed_count(p.def.seeds, p.seed_count, p.def.specimen.seed, params, errors);
+    p.def.specimen.width = p.def.specimen.height = p.def.diameter;
+    core_validate(errors, [&] { validate(p.def); });
+    throw_if_any(errors);
+    if (curve) *curve = p.output.curve;
+    return p.def;
 }
 
 json brazilian_def_to_json(const BrazilianDef& d, bool curve) {
-    json o = common_to_json(d, curve);
-    o.erase("width");
-    o.erase("height");
-    o.erase("modulus_method");
-    o["diameter"] = d.diameter;
-    o["relax_steps"] = d.relax_steps;
+    json o = json::object();
+    write_object(brazilian_table(), BrazilianParams{d, UcsOutput{curve}, {}}, o);
     return o;
+}
+
+json describe_brazilian() {
+    return describe_inputs(brazilian_table(), BrazilianParams{brazilian_preset(Fidelity::paper), {}, {}});
 }
 
 json brazilian_result_to_json(const BrazilianResult& r, bool curve) {
@@ -284,63 +265,217 @@ std::optional<MicroParameter> parameter_named(const std::string& s) {
     return std::nullopt;
 }
 
-std::vector<StaticTarget> read_targets(ObjectReader& r) {
-    const json* t = r.get("targets");
-    if (!t) throw InputError("/targets", "is required: an object of target values, e.g. {\"ucs_pa\": 68.6e6}");
-    if (!t->is_object() || t->empty()) throw InputError("/targets", "must be a non-empty object");
-    const json* tol = r.get("tolerances");
-    if (tol && !tol->is_object()) throw InputError("/tolerances", "must be an object {property: tolerance}");
-    std::vector<StaticTarget> out;
-    for (auto p : all_properties) {  // fixed order, whatever the JSON's
-        const std::string name = to_string(p);
-        if (!t->contains(name)) continue;
-        StaticTarget g{p, as_number(t->at(name), "/targets/" + name), default_tolerance(p)};
-        if (tol && tol->contains(name)) g.tolerance = as_number(tol->at(name), "/tolerances/" + name);
-        out.push_back(g);
+const char* property_unit(StaticProperty p) {
+    switch (p) {
+        case StaticProperty::poisson: return "-";
+        case StaticProperty::friction_angle_deg: return "deg";
+        default: return "Pa";
     }
-    for (const auto& [k, v] : t->items())
-        if (!property_named(k))
-            throw InputError("/targets/" + k, "is not a calibration target (ucs_pa, youngs_pa, poisson, "
-                                              "friction_angle_deg, tensile_strength_pa)");
-    if (tol)
-        for (const auto& [k, v] : tol->items())
-            if (!t->contains(k)) throw InputError("/tolerances/" + k, "has no target");
+}
+
+// What the calibrate_static table reads: the calibration, the UCS test it starts from (read
+// with the ucs rows: its model holds the starting micro-parameters), and the keys resolved after
+// the read (tolerances need the targets, seed_count the seed).
+struct CalibrateStaticParams {
+    CalibrateStaticDef def;
+    UcsParams ucs;
+    std::map<StaticProperty, double> tolerances;
+    std::optional<std::int64_t> seed_count;
+};
+
+std::string property_list() {
+    std::string s;
+    for (auto p : all_properties) s += std::string(s.empty() ? "" : ", ") + to_string(p);
+    return s;
+}
+std::string parameter_list() {
+    std::string s;
+    for (auto p : all_parameters) s += std::string(s.empty() ? "" : ", ") + to_string(p);
+    return s;
+}
+
+// {property: number} with every key a calibration target.
+json property_object_schema(const char* what) {
+    json s = {{"type", "object"}, {"properties", json::object()}, {"additionalProperties", false}};
+    for (auto p : all_properties)
+        s["properties"][to_string(p)] = {{"type", "number"},
+                                         {"description", std::string(what) + " [" + property_unit(p) + "]"}};
+    return s;
+}
+
+std::map<StaticProperty, double> read_property_object(const json& v, const std::string& ptr, FieldErrors& e) {
+    std::map<StaticProperty, double> out;
+    if (!v.is_object()) {
+        e.push_back({ptr, "must be an object {property: value} of " + property_list()});
+        return out;
+    }
+    for (const auto& [k, x] : v.items()) {
+        const auto p = property_named(k);
+        if (!p) {
+            e.push_back({ptr + "/" + k, "is not a calibration target (" + property_list() + ")"});
+        } else if (!x.is_number() || !std::isfinite(x.get<double>())) {
+            e.push_back({ptr + "/" + k, "must be a finite number (got " + x.dump() + ")"});
+        } else {
+            out[*p] = x.get<double>();
+        }
+    }
     return out;
 }
 
-std::vector<FreeParameter> read_free(ObjectReader& r) {
-    const json* f = r.get("free");
-    if (!f) return default_free_parameters();
+const ParamInfo& targets_info() {
+    static const ParamInfo i{"targets", "", std::nullopt,
+                             "target macro-properties {property: value}, any of ucs_pa [Pa], youngs_pa [Pa], poisson [-], "
+                             "friction_angle_deg [deg], tensile_strength_pa [Pa]"};
+    return i;
+}
+void read_targets(CalibrateStaticParams& p, const json& v, const std::string& ptr, FieldErrors& e) {
+    if (v.is_object() && v.empty()) return e.push_back({ptr, "must be a non-empty object"});
+    const auto values = read_property_object(v, ptr, e);
+    p.def.targets.clear();
+    for (const auto& [prop, value] : values) p.def.targets.push_back({prop, value, default_tolerance(prop)});  // enum order
+}
+std::optional<json> write_targets(const CalibrateStaticParams& p) {
+    json o = json::object();
+    for (const auto& t : p.def.targets) o[to_string(t.property)] = t.value;
+    return o;
+}
+
+const ParamInfo& tolerances_info() {
+    static const ParamInfo i{"tolerances", "", std::nullopt,
+                             "tolerance per target {property: tol}: relative for ucs_pa, youngs_pa, tensile_strength_pa "
+                             "(default 0.02), absolute for poisson (0.01) and friction_angle_deg (1 deg)"};
+    return i;
+}
+void read_tolerances(CalibrateStaticParams& p, const json& v, const std::string& ptr, FieldErrors& e) {
+    p.tolerances = read_property_object(v, ptr, e);
+}
+std::optional<json> write_tolerances(const CalibrateStaticParams& p) {
+    json o = json::object();
+    for (const auto& t : p.def.targets) o[to_string(t.property)] = t.tolerance;
+    return o;
+}
+
+// The bounds of a free parameter.
+Table<FreeParameter> make_bounds_table() {
+    using R = Rows<FreeParameter>;
+    return {
+        R::number({"min", "", Range{0.0, 1e13, true, false}, "lower bound, in the parameter's unit"},
+                  [](auto& f) -> auto& { return f.min; }),
+        R::number({"max", "", Range{0.0, 1e13, true, false}, "upper bound, in the parameter's unit"},
+                  [](auto& f) -> auto& { return f.max; }),
+    };
+}
+const Table<FreeParameter>& bounds_table() {
+    static const Table<FreeParameter> t = make_bounds_table();
+    return t;
+}
+
+const ParamInfo& free_info() {
+    static const ParamInfo i{"free", "", std::nullopt,
+                             "the micro-parameters to move: a list of names (default bounds) or {name: {min, max}}; "
+                             "names emod (with pb_emod), kratio (with pb_kratio), pb_ten, pb_coh, pb_fa, fric"};
+    return i;
+}
+json free_schema() {
+    json names = json::array();
+    for (auto p : all_parameters) names.push_back(to_string(p));
+    return {{"oneOf",
+             {{{"type", "array"}, {"items", {{"type", "string"}, {"enum", names}}}},
+              {{"type", "object"}, {"additionalProperties", object_schema(bounds_table())}}}}};
+}
+void read_free(CalibrateStaticParams& p, const json& v, const std::string& ptr, FieldErrors& e) {
     const std::vector<FreeParameter> defaults = default_free_parameters();
-    auto default_of = [&](MicroParameter p) {
+    auto default_of = [&](MicroParameter m) {
         for (const auto& d : defaults)
-            if (d.parameter == p) return d;
-        return FreeParameter{p, 0.01, 10.0};  // fric
+            if (d.parameter == m) return d;
+        return FreeParameter{m, 0.01, 10.0};  // fric
     };
     std::vector<FreeParameter> out;
     auto add = [&](const std::string& name, const json* bounds) {
-        const auto p = parameter_named(name);
-        if (!p) throw InputError("/free/" + name, "is not a free parameter (emod, kratio, pb_ten, pb_coh, pb_fa, fric)");
-        FreeParameter fp = default_of(*p);
-        if (bounds) {
-            ObjectReader b(*bounds, "/free/" + name);
-            fp.min = b.number("min", fp.min);
-            fp.max = b.number("max", fp.max);
-            b.finish();
-        }
-        out.push_back(fp);
+        const auto m = parameter_named(name);
+        if (!m) return e.push_back({ptr + "/" + name, "is not a free parameter (" + parameter_list() + ")"});
+        FreeParameter f = default_of(*m);
+        if (bounds) read_object(bounds_table(), *bounds, ptr + "/" + name, f, e);
+        out.push_back(f);
     };
-    if (f->is_array()) {
-        for (std::size_t k = 0; k < f->size(); ++k) {
-            if (!(*f)[k].is_string()) throw InputError("/free/" + std::to_string(k), "must be a parameter name");
-            add((*f)[k].get<std::string>(), nullptr);
+    if (v.is_array()) {
+        for (std::size_t k = 0; k < v.size(); ++k) {
+            if (!v[k].is_string()) e.push_back({ptr + "/" + std::to_string(k), "must be a parameter name"});
+            else add(v[k].get<std::string>(), nullptr);
         }
-    } else if (f->is_object()) {
-        for (const auto& [k, v] : f->items()) add(k, &v);
+    } else if (v.is_object()) {
+        for (const auto& [k, b] : v.items()) add(k, &b);
     } else {
-        throw InputError("/free", "must be a list of names or an object {name: {min, max}}");
+        return e.push_back({ptr, "must be a list of names or an object {name: {min, max}}"});
     }
-    return out;
+    p.def.free = std::move(out);
+}
+std::optional<json> write_free(const CalibrateStaticParams& p) {
+    json o = json::object();
+    for (const auto& f : p.def.free) o[to_string(f.parameter)] = {{"min", f.min}, {"max", f.max}};
+    return o;
+}
+
+Table<CalibrateStaticParams> make_calibrate_static_table() {
+    using R = Rows<CalibrateStaticParams>;
+    using C = CalibrateStaticParams;
+    // The UCS test's rows (their seeds are the calibration's, and no curve is kept).
+    const Table<UcsParams> ucs_rows = rows_except(ucs_table(), {"seeds", "seed_count", "include_curve"});
+    return concat<C>({
+        R::embed<UcsParams>(ucs_rows, [](auto& p) -> auto& { return p.ucs; }),
+        {
+            required(R::custom(targets_info(), property_object_schema("target"), read_targets, write_targets)),
+            R::custom(tolerances_info(), property_object_schema("tolerance"), read_tolerances, write_tolerances),
+            R::custom(free_info(), free_schema(), read_free, write_free),
+            R::integer<int>({"max_runs", "", Range{1.0, 100.0}, "trials (parameter sets run), the starting one included"},
+                            [](auto& p) -> auto& { return p.def.max_runs; }),
+            R::custom(seeds_info(), seeds_schema(), loading_detail::read_seeds<C>, loading_detail::write_seeds<C>),
+            R::custom(seed_count_info(), number_schema(seed_count_info(), "integer"), loading_detail::read_seed_count<C>,
+                      loading_detail::write_seed_count<C>),
+            R::number_list({"confining_pa", "Pa", Range{0.0, 1e9, true, false},
+                            "the biaxial tests' confining stresses (for friction_angle_deg; >= 2)"},
+                           [](auto& p) -> auto& { return p.def.biaxial.confining_pa; }, 16),
+            R::number({"diameter", "m", Range{0.0, 100.0, true, false},
+                       "the Brazilian test's disk diameter (for tensile_strength_pa)"},
+                      [](auto& p) -> auto& { return p.def.brazilian.diameter; }),
+        },
+    });
+}
+
+const Table<CalibrateStaticParams>& calibrate_static_table() {
+    static const Table<CalibrateStaticParams> t = make_calibrate_static_table();
+    return t;
+}
+
+// The preset of a fidelity: the UCS test's, and the biaxial and Brazilian tests' own.
+CalibrateStaticParams calibrate_static_preset(Fidelity f) {
+    CalibrateStaticParams p;
+    p.ucs.def = ucs_preset(f);
+    p.ucs.output.curve = false;
+    p.def.ucs = p.ucs.def;
+    p.def.biaxial = biaxial_preset(f);
+    p.def.brazilian = brazilian_preset(f);
+    return p;
+}
+
+// After the read: tolerances onto their targets, the seeds, and the UCS test's loading carried
+// over to the biaxial and Brazilian tests.
+void finish_calibrate_static(CalibrateStaticParams& p, const json& params, FieldErrors& errors) {
+    CalibrateStaticDef& d = p.def;
+    p.ucs.def.specimen.local_damping = p.ucs.def.local_damping;
+    d.ucs = p.ucs.def;
+    for (const auto& [prop, tol] : p.tolerances) {
+        auto t = std::find_if(d.targets.begin(), d.targets.end(), [&](const StaticTarget& g) { return g.property == prop; });
+        if (t == d.targets.end()) errors.push_back({std::string("/tolerances/") + to_string(prop), "has no target"});
+        else t->tolerance = tol;
+    }
+    apply_seed_count(d.seeds, p.seed_count, d.ucs.specimen.seed, params, errors);
+    for (auto* l : {&d.biaxial.strain_rate, &d.brazilian.strain_rate}) *l = d.ucs.strain_rate;
+    for (auto* l : {&d.biaxial.local_damping, &d.brazilian.local_damping}) *l = d.ucs.local_damping;
+    for (auto* l : {&d.biaxial.density_scale, &d.brazilian.density_scale}) *l = d.ucs.density_scale;
+    for (auto* l : {&d.biaxial.timestep_safety, &d.brazilian.timestep_safety}) *l = d.ucs.timestep_safety;
+    for (auto* l : {&d.biaxial.platen_emod, &d.brazilian.platen_emod}) *l = d.ucs.platen_emod;
+    d.biaxial.history_interval = d.brazilian.history_interval = d.ucs.history_interval;
 }
 
 json measurement_to_json(const StaticMeasurement& m, bool sd) {
@@ -397,55 +532,26 @@ json child_to_json(const StaticChild& c) {
 }  // namespace
 
 CalibrateStaticDef calibrate_static_def_from_json(const json& params) {
-    if (!params.is_object()) throw InputError("", "params must be a JSON object");
-    // The calibration's own keys; the rest is the UCS test's (its model = the starting point).
-    json ucs = params;
-    json own = json::object();
-    for (const char* k : {"targets", "tolerances", "free", "max_runs", "seeds", "seed_count", "confining_pa", "diameter"})
-        if (ucs.contains(k)) {
-            own[k] = ucs[k];
-            ucs.erase(k);
-        }
-    CalibrateStaticDef d;
-    d.ucs = ucs_def_from_json(ucs);
-    ObjectReader r(own, "");
-    d.targets = read_targets(r);
-    d.free = read_free(r);
-    d.max_runs = static_cast<int>(r.integer("max_runs", d.max_runs, 1, 100));
-    d.seeds = read_seeds(r, d.ucs.specimen.seed);
-    d.biaxial = biaxial_preset(d.ucs.fidelity);
-    d.brazilian = brazilian_preset(d.ucs.fidelity);
-    d.biaxial.confining_pa = number_list(r, "confining_pa", d.biaxial.confining_pa);
-    d.brazilian.diameter = r.number("diameter", d.brazilian.diameter);
-    r.finish();
-    // The loading of the UCS test carries over to the biaxial and Brazilian tests.
-    for (auto* l : {&d.biaxial.strain_rate, &d.brazilian.strain_rate}) *l = d.ucs.strain_rate;
-    for (auto* l : {&d.biaxial.local_damping, &d.brazilian.local_damping}) *l = d.ucs.local_damping;
-    for (auto* l : {&d.biaxial.density_scale, &d.brazilian.density_scale}) *l = d.ucs.density_scale;
-    for (auto* l : {&d.biaxial.timestep_safety, &d.brazilian.timestep_safety}) *l = d.ucs.timestep_safety;
-    for (auto* l : {&d.biaxial.platen_emod, &d.brazilian.platen_emod}) *l = d.ucs.platen_emod;
-    d.biaxial.history_interval = d.brazilian.history_interval = d.ucs.history_interval;
-    validate(d);
-    return d;
+    FieldErrors errors;
+    CalibrateStaticParams p = calibrate_static_preset(read_fidelity(params, Fidelity::paper, errors));
+    read_object(calibrate_static_table(), params, "", p, errors, {"fidelity"});
+    finish_calibrate_static(p, params, errors);
+    core_validate(errors, [&] { validate(p.def); });
+    throw_if_any(errors);
+    return p.def;
 }
 
 json calibrate_static_def_to_json(const CalibrateStaticDef& d) {
-    json o = ucs_def_to_json(d.ucs, UcsOutput{false});
-    o.erase("seeds");
-    json targets = json::object(), tol = json::object(), free = json::object();
-    for (const auto& t : d.targets) {
-        targets[to_string(t.property)] = t.value;
-        tol[to_string(t.property)] = t.tolerance;
-    }
-    for (const auto& f : d.free) free[to_string(f.parameter)] = {{"min", f.min}, {"max", f.max}};
-    o["targets"] = targets;
-    o["tolerances"] = tol;
-    o["free"] = free;
-    o["max_runs"] = d.max_runs;
-    o["seeds"] = d.seeds;
-    o["confining_pa"] = d.biaxial.confining_pa;
-    o["diameter"] = d.brazilian.diameter;
+    CalibrateStaticParams p;
+    p.def = d;
+    p.ucs = UcsParams{d.ucs, UcsOutput{false}, {}};
+    json o = json::object();
+    write_object(calibrate_static_table(), p, o);
     return o;
+}
+
+json describe_calibrate_static() {
+    return describe_inputs(calibrate_static_table(), calibrate_static_preset(Fidelity::paper));
 }
 
 json calibrate_static_result_to_json(const CalibrateStaticDef& d, const CalibrateStaticResult& r) {

@@ -1,16 +1,18 @@
 #pragma once
 // JSON <-> the static tests beside `ucs`: `biaxial`, `brazilian` and the composite
-// `calibrate_static` (SPEC §4.6), and the keys they share with `ucs`: `packing` ("own" |
-// "reference") and the seed spread (`seeds`: [..] or `seed_count`: N = seed, seed + 1, ...).
-// Written in the style of io/ucs_json.h (flat parameters; `fidelity` picks a preset first).
+// `calibrate_static` (SPEC §4.6). One descriptor table per scene (io/param_table.h), built from
+// the rows the static tests share -- the specimen and contact model (io/genesis_json.h), the
+// platen loading with packing, seeds / seed_count and include_curve (io/platen_loading_rows.h)
+// -- and the scene's own rows. `fidelity` picks the scene's preset first.
 //
-// biaxial:   the ucs keys (specimen, model, loading) less lateral_method, plus confining_pa [Pa, list],
-//            side_wall_emod, servo_relaxation, confine_tolerance, confine_max_steps.
-// brazilian: the specimen and model keys (width/height are the disk's diameter), diameter, and
-//            the loading keys of ucs, relax_steps.
-// calibrate_static: the ucs keys (the starting model and the UCS test), targets {property: value},
-//            tolerances {property: tol}, free {parameter: {min, max}} or [names] (default bounds),
-//            max_runs, seeds / seed_count, confining_pa (for phi), diameter (for sigma_t).
+// biaxial:   the shared rows, modulus_method, confining_pa [Pa, list], side_wall_emod,
+//            servo_relaxation, confine_tolerance, confine_max_steps.
+// brazilian: the shared rows less width/height (the disk's diameter sets both), diameter,
+//            relax_steps.
+// calibrate_static: the ucs rows (the starting model and the UCS test) less seeds/include_curve,
+//            targets {property: value} (required), tolerances {property: tol}, free
+//            {parameter: {min, max}} or [names] (default bounds), max_runs, seeds / seed_count,
+//            confining_pa (for phi), diameter (for sigma_t).
 
 #include <nlohmann/json.hpp>
 
@@ -21,14 +23,10 @@
 #include "core/scenes/scene_biaxial.h"
 #include "core/scenes/scene_brazilian.h"
 #include "core/scenes/scene_calibrate_static.h"
-#include "io/json_reader.h"
 #include "io/scene_registry.h"
 
 namespace demcal::io {
 
-// The shared keys (packing is a row of the ucs table).
-// `seeds` or `seed_count` (not both); empty when neither is given.
-std::vector<std::uint64_t> read_seeds(ObjectReader& r, std::uint64_t base_seed);
 nlohmann::json spread_to_json(const Spread& s);
 
 BiaxialDef biaxial_def_from_json(const nlohmann::json& params, bool* curve = nullptr);
@@ -45,12 +43,15 @@ nlohmann::json calibrate_static_result_to_json(const CalibrateStaticDef& def, co
 
 // The registry rows' functions (io/scene_registry.cpp).
 nlohmann::json resolve_biaxial(const nlohmann::json& params);
+nlohmann::json describe_biaxial();
 double cost_biaxial(const nlohmann::json& params);
 nlohmann::json run_biaxial_json(const nlohmann::json& params, const RunContext& ctx);
 nlohmann::json resolve_brazilian(const nlohmann::json& params);
+nlohmann::json describe_brazilian();
 double cost_brazilian(const nlohmann::json& params);
 nlohmann::json run_brazilian_json(const nlohmann::json& params, const RunContext& ctx);
 nlohmann::json resolve_calibrate_static(const nlohmann::json& params);
+nlohmann::json describe_calibrate_static();
 double cost_calibrate_static(const nlohmann::json& params);
 Plan plan_calibrate_static(const nlohmann::json& params, const std::vector<nlohmann::json>& children);
 

@@ -3,10 +3,14 @@
 // specimen keys of io/genesis_json.h, the contact model under its PFC names, and platen_emod,
 // strain_rate, ramp_fraction, local_damping (genesis and loading), stop_fraction, max_strain,
 // modulus_method ("secant" | "tangent"), lateral_method ("measurement_circle" |
-// "gauge_particles"), history_interval, density_scale, timestep_safety, include_curve.
+// "gauge_particles"), history_interval, density_scale, timestep_safety, packing, seeds or
+// seed_count, include_curve (the loading rows: io/platen_loading_rows.h).
 // `fidelity` picks a preset first.
 
 #include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <optional>
 
 #include "core/run_context.h"
 #include "core/scenes/scene_ucs.h"
@@ -22,6 +26,7 @@ struct UcsOutput {
 struct UcsParams {
     UcsDef def;
     UcsOutput output;
+    std::optional<std::int64_t> seed_count;  // expanded into def.seeds after the read
 };
 
 const Table<UcsParams>& ucs_table();

@@ -160,3 +160,83 @@ TEST(ParamTables, AllErrorsAtOnceEachNamingItsField) {
     EXPECT_TRUE(has_error_at(io::validate("sweep", {{"dp_nratio_values", {{"start", 0.1}, {"stop", 0.9}}}}),
                              "/dp_nratio_values/step"));
 }
+
+TEST(ParamTables, EveryResolvedKeyIsDescribedWithItsUnitRangeAndDescription) {
+    // The resolved params are every input after defaults: each must be one the process describes
+    // (GET /processes/{id} lists it), numbers with a unit and a finite range. (custom's resolved
+    // params add the derived disk_count.)
+    for (const auto& scene : io::scene_kinds()) {
+        if (scene.id == "custom") continue;
+        const json inputs = io::describe_inputs(scene.id);
+        const json resolved = io::resolved_params(scene.id, base_params(scene.id));
+        for (const auto& [name, value] : resolved.items()) {
+            SCOPED_TRACE(scene.id + "/" + name);
+            ASSERT_TRUE(inputs.contains(name)) << "resolved but not described";
+            const json& d = inputs[name];
+            EXPECT_FALSE(d.value("description", "").empty());
+            json s = d["schema"];
+            if (s.value("type", "") == "array" && s.contains("items")) s = s["items"];
+            if (s.value("type", "") == "number") {
+                // (the wave scenes' paper_kn, paper_ks, paper_m have no unit yet: io/wave_json.cpp)
+                EXPECT_TRUE(name.starts_with("paper_") || d.contains("dem:unit"));
+                EXPECT_TRUE(s.contains("minimum") && s.contains("maximum"));
+            }
+        }
+    }
+    // The static scenes' own keys, with their units.
+    const json biaxial = io::describe_inputs("biaxial");
+    EXPECT_EQ(biaxial["confining_pa"]["dem:unit"], "Pa");
+    EXPECT_EQ(biaxial["confining_pa"]["schema"]["default"], json({1e6, 5e6, 10e6}));
+    EXPECT_EQ(biaxial["confining_pa"]["schema"]["items"]["maximum"], 1e9);
+    for (const char* k : {"side_wall_emod", "servo_relaxation", "confine_tolerance", "confine_max_steps", "seed_count"})
+        EXPECT_TRUE(biaxial.contains(k)) << k;
+    EXPECT_FALSE(biaxial.contains("lateral_method"));
+    const json brazilian = io::describe_inputs("brazilian");
+    EXPECT_EQ(brazilian["diameter"]["dem:unit"], "m");
+    EXPECT_EQ(brazilian["diameter"]["schema"]["default"], 0.05);
+    EXPECT_TRUE(brazilian.contains("relax_steps"));
+    EXPECT_FALSE(brazilian.contains("width"));
+    const json cal = io::describe_inputs("calibrate_static");
+    EXPECT_EQ(cal["targets"]["minOccurs"], 1);
+    for (const char* k : {"ucs_pa", "youngs_pa", "poisson", "friction_angle_deg", "tensile_strength_pa"})
+        EXPECT_TRUE(cal["targets"]["schema"]["properties"].contains(k)) << k;
+    for (const char* k : {"tolerances", "free", "max_runs", "confining_pa", "diameter", "emod", "pb_ten", "strain_rate"})
+        EXPECT_TRUE(cal.contains(k)) << k;
+    EXPECT_EQ(cal["free"]["schema"]["default"]["pb_fa"]["max"], 85.0);
+}
+
+TEST(ParamTables, StaticScenesOwnKeysAreTableRowsWithAllErrorsAtOnce) {
+    // Range errors of the scene's own keys and of the shared keys together, each named.
+    const auto b = io::validate("biaxial", {{"confining_pa", {1e6, -2e6}}, {"servo_relaxation", 1.5},
+                                            {"confine_max_steps", 10}, {"strain_rate", 0.0}, {"sevo_relaxation", 1}});
+    EXPECT_EQ(b.size(), 5u);
+    for (const char* p : {"/confining_pa/1", "/servo_relaxation", "/confine_max_steps", "/strain_rate", "/sevo_relaxation"})
+        EXPECT_TRUE(has_error_at(b, p)) << p;
+    const auto z = io::validate("brazilian", {{"width", 0.05}, {"diameter", -1.0}, {"relax_steps", 0.5}});
+    EXPECT_EQ(z.size(), 3u);
+    ASSERT_TRUE(has_error_at(z, "/width"));
+    EXPECT_NE(z.front().message.find("diameter"), std::string::npos) << z.front().message;
+    const auto c = io::validate("calibrate_static", {{"targets", {{"ucs_pa", "big"}, {"density", 1.0}}},
+                                                     {"free", {{"emod", {{"min", -1.0}}}}},
+                                                     {"max_runs", 0}, {"diameter", 1e308}});
+    for (const char* p : {"/targets/ucs_pa", "/targets/density", "/free/emod/min", "/max_runs", "/diameter"})
+        EXPECT_TRUE(has_error_at(c, p)) << p;
+    // seed_count = N stands for seed, seed + 1, ... on every static scene, ucs included.
+    for (const char* scene : {"ucs", "biaxial", "brazilian"}) {
+        const json r = io::resolved_params(scene, {{"seed", 7}, {"seed_count", 3}});
+        EXPECT_EQ(r["seeds"], json({7, 8, 9})) << scene;
+        EXPECT_FALSE(r.contains("seed_count"));
+        EXPECT_TRUE(has_error_at(io::validate(scene, {{"seeds", {1}}, {"seed_count", 2}}), "/seed_count")) << scene;
+    }
+    // Tolerances land on their targets; a tolerance without a target is an error.
+    const json cal = io::resolved_params(
+        "calibrate_static", {{"targets", {{"poisson", 0.25}, {"ucs_pa", 6e7}}}, {"tolerances", {{"poisson", 0.02}}}});
+    EXPECT_EQ(cal["tolerances"], json({{"poisson", 0.02}, {"ucs_pa", 0.02}}));
+    EXPECT_TRUE(has_error_at(io::validate("calibrate_static", {{"targets", {{"ucs_pa", 6e7}}}, {"tolerances", {{"poisson", 0.02}}}}),
+                             "/tolerances/poisson"));
+    // The resolved params read back to themselves.
+    for (const char* scene : {"biaxial", "brazilian", "calibrate_static"}) {
+        const json r = io::resolved_params(scene, base_params(scene));
+        EXPECT_EQ(io::resolved_params(scene, r), r) << scene;
+    }
+}
