@@ -57,7 +57,9 @@ json resolved_params(std::string_view scene, const json& params);
 // of wave, sweep and calibrate); nullopt for scenes without one (custom, a chain).
 std::optional<std::string> specimen_cache_key(std::string_view scene, const json& params);
 
-// Rough job size: particles x steps (for the server's job-size cap). Throws InputError.
+// Rough job size: particles x steps (for the server's job-size cap). Composites: sweep and
+// calibrate count all their children (the worst case); calibrate_static counts its largest child
+// run, since its trial count is open (io/static_json.cpp). Throws InputError.
 double estimate_cost(std::string_view scene, const json& params);
 
 // Runs a leaf scene to its result JSON. Throws InputError (bad params) or RunError (run failed).

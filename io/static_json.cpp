@@ -1,5 +1,6 @@
 #include "io/static_json.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -137,7 +138,8 @@ json biaxial_result_to_json(const BiaxialResult& r, bool curve) {
                   {"cracks_at_peak", counts(t.cracks_at_peak)},
                   {"stop_reason", t.stop_reason},
                   {"confine_steps", t.confine_steps},
-                  {"steps", t.steps}};
+                  {"steps", t.steps},
+                  {"timestep_s", t.timestep_s}};
         if (curve)
             j["curve"] = {{"axial_strain", t.curve.axial_strain}, {"deviator_pa", t.curve.deviator_pa},
                           {"sigma3_pa", t.curve.sigma3_pa}, {"lateral_strain", t.curve.lateral_strain},
@@ -579,20 +581,32 @@ json calibrate_static_result_to_json(const CalibrateStaticDef& d, const Calibrat
 
 json resolve_calibrate_static(const json& p) { return calibrate_static_def_to_json(calibrate_static_def_from_json(p)); }
 
+// The largest child run of a trial, not trials x children: a calibration's children are ordinary
+// runs on the worker pool (one trial's in parallel), and the cap bounds what one worker runs. The
+// trial count is not known in advance (it stops on convergence; max_runs bounds it), and the
+// worst case over max_runs refused e.g. a fast Table 3.2 calibration whose single runs are small.
 double cost_calibrate_static(const json& p) {
     const CalibrateStaticDef d = calibrate_static_def_from_json(p);
-    double per_trial = 0.0;
+    double largest = 0.0;
     for (const auto& c : calibrate_static_plan(d, {}).next) {
+        double steps = 0.0;
+        const SpecimenDef* s = nullptr;
         switch (c.test) {
-            case StaticTest::ucs: per_trial += static_cast<double>(estimate_particle_count(c.ucs.specimen)) *
-                                               static_cast<double>(estimate_ucs_steps(c.ucs)); break;
-            case StaticTest::biaxial: per_trial += static_cast<double>(estimate_particle_count(c.biaxial.specimen)) *
-                                                   static_cast<double>(estimate_biaxial_steps(c.biaxial)); break;
-            case StaticTest::brazilian: per_trial += static_cast<double>(estimate_particle_count(c.brazilian.specimen)) *
-                                                     static_cast<double>(estimate_brazilian_steps(c.brazilian)); break;
+            case StaticTest::ucs: s = &c.ucs.specimen; steps = static_cast<double>(estimate_ucs_steps(c.ucs)); break;
+            case StaticTest::biaxial:
+                s = &c.biaxial.specimen;
+                steps = static_cast<double>(estimate_biaxial_steps(c.biaxial));
+                break;
+            case StaticTest::brazilian:
+                s = &c.brazilian.specimen;
+                steps = static_cast<double>(estimate_brazilian_steps(c.brazilian));
+                break;
         }
+        // + the reference packing's genesis, which the first child of a trial may have to run
+        const double particles = static_cast<double>(estimate_particle_count(*s));
+        largest = std::max(largest, particles * (steps + static_cast<double>(estimate_genesis_steps(*s))));
     }
-    return per_trial * d.max_runs;
+    return largest;
 }
 
 Plan plan_calibrate_static(const json& params, const std::vector<json>& children) {

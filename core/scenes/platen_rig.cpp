@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/engine/probes.h"
+#include "core/engine/timestep_estimate.h"
 #include "core/validation.h"
 
 namespace demcal {
@@ -32,6 +33,12 @@ bool same_model(const ContactModelDef& a, const ContactModelDef& b) {
 }
 
 }  // namespace
+
+double estimate_loading_timestep(const SpecimenDef& s, double density_scale, double timestep_safety) {
+    const double grain_density = s.density_is_bulk ? s.density / (1.0 - s.porosity) : s.density;
+    return timestep_safety * std::sqrt(density_scale) *
+           estimate_critical_timestep(s.model, 0.5 * s.d_min, grain_density, loading_coordination);
+}
 
 const char* to_string(Packing p) { return p == Packing::own ? "own" : "reference"; }
 

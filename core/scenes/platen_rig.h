@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "core/run_context.h"
+#include "core/validation.h"
 #include "core/scenes/genesis_scene.h"
 #include "core/scenes/specimen.h"
 #include "core/engine/world.h"
@@ -85,6 +86,47 @@ struct PlatenDrive {
 PlatenDrive platen_drive(double strain_rate, double ramp_fraction, double max_strain, double h0);
 // Sets the platens' velocities (walls bottom, bottom + 1) for the next step of w, starting at t0.
 void drive_platens(World& w, std::size_t bottom, const PlatenDrive& d, double t0 = 0.0);
+
+// The checks of the platen loading every static test has: UcsDef, BiaxialDef and BrazilianDef
+// hold these members under the same names (a template so that each def keeps its own flat,
+// documented fields). Throws InputError naming the field.
+template <class Def>
+void validate_loading(const Def& d) {
+    using check::require;
+    check::positive(d.platen_emod, "/platen_emod");
+    require(std::isfinite(d.strain_rate) && d.strain_rate > 0.0 && d.strain_rate <= 100.0, "/strain_rate",
+            "must be in (0, 100] 1/s", d.strain_rate);
+    require(std::isfinite(d.ramp_fraction) && d.ramp_fraction >= 0.0 && d.ramp_fraction <= 0.5, "/ramp_fraction",
+            "must be in [0, 0.5]", d.ramp_fraction);
+    require(std::isfinite(d.local_damping) && d.local_damping >= 0.0 && d.local_damping < 1.0, "/local_damping",
+            "must be in [0, 1)", d.local_damping);
+    require(std::isfinite(d.stop_fraction) && d.stop_fraction > 0.0 && d.stop_fraction < 1.0, "/stop_fraction",
+            "must be in (0, 1)", d.stop_fraction);
+    require(std::isfinite(d.max_strain) && d.max_strain > 0.0 && d.max_strain <= 0.2, "/max_strain",
+            "must be in (0, 0.2]", d.max_strain);
+    require(d.history_interval >= 1 && d.history_interval <= 100000, "/history_interval", "must be in [1, 100000]",
+            d.history_interval);
+    require(std::isfinite(d.density_scale) && d.density_scale >= 1.0 && d.density_scale <= 1e8, "/density_scale",
+            "must be in [1, 1e8]", d.density_scale);
+    require(std::isfinite(d.timestep_safety) && d.timestep_safety > 0.0 && d.timestep_safety <= 1.0,
+            "/timestep_safety", "must be in (0, 1]", d.timestep_safety);
+    require(d.seeds.size() <= 64, "/seeds", "at most 64 seeds", static_cast<double>(d.seeds.size()));
+}
+
+// The loading world's timestep [s], estimated before genesis for sizing jobs: the critical step
+// of the specimen's smallest disk with loading_coordination bonded neighbours of its size
+// (core/engine/timestep_estimate.h), its mass scaled by density_scale, times timestep_safety.
+// Four neighbours: the packings' mean coordination is 3.6-4 and the smallest disks, which set
+// the step, have the fewest; measured on the fast specimens (tests/core/test_static.cpp) the
+// estimate is within 5 % of the world's step of ucs, biaxial and brazilian (their bigger
+// neighbours are softer, their platen contacts stiffer: the two nearly cancel).
+constexpr int loading_coordination = 4;
+double estimate_loading_timestep(const SpecimenDef& specimen, double density_scale, double timestep_safety);
+// Loading steps to reach `strain` at strain_rate, per seed, with the estimated step.
+template <class Def>
+double estimate_loading_steps(const Def& d, double strain) {
+    return strain / d.strain_rate / estimate_loading_timestep(d.specimen, d.density_scale, d.timestep_safety);
+}
 
 // Gauge particles: the outermost disks of a mid-height band (20 % of the height) on each face.
 class GaugePair {

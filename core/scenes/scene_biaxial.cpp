@@ -199,6 +199,7 @@ BiaxialTest run_test(const BiaxialDef& d, const Packed& packed, double sigma3, c
     if (t.confine_steps >= static_cast<std::uint64_t>(d.confine_max_steps))
         t.warnings.push_back("confinement at " + num(sigma3) + " Pa did not settle within confine_max_steps");
     load_to_failure(d, w, t, v_cap, ctx);
+    t.timestep_s = w.timestep();
     const Moduli m = fit_moduli(t.curve.axial_strain, t.curve.deviator_pa, {t.curve.lateral_strain}, d.modulus);
     t.youngs_pa = m.youngs_pa;
     t.poisson = m.poisson[0];
@@ -218,6 +219,7 @@ BiaxialResult run_biaxial_once(const BiaxialDef& d, const RunContext& ctx) {
     for (std::size_t k = 0; k < d.confining_pa.size(); ++k) {
         r.tests.push_back(run_test(d, packed, d.confining_pa[k], ctx));
         const BiaxialTest& t = r.tests.back();
+        if (k == 0) r.timestep_s = t.timestep_s;
         s3.push_back(t.sigma3_at_peak_pa);
         s1.push_back(t.sigma1_at_peak_pa);
         for (const auto& w : t.warnings) r.warnings.push_back(w);
@@ -247,42 +249,21 @@ void validate(const BiaxialDef& d) {
     for (std::size_t k = 0; k < d.confining_pa.size(); ++k)
         require(std::isfinite(d.confining_pa[k]) && d.confining_pa[k] > 0.0 && d.confining_pa[k] <= 1e9,
                 "/confining_pa/" + std::to_string(k), "must be in (0, 1e9] Pa", d.confining_pa[k]);
-    check::positive(d.platen_emod, "/platen_emod");
+    validate_loading(d);
     check::positive(d.side_wall_emod, "/side_wall_emod");
-    require(std::isfinite(d.strain_rate) && d.strain_rate > 0.0 && d.strain_rate <= 100.0, "/strain_rate",
-            "must be in (0, 100] 1/s", d.strain_rate);
-    require(std::isfinite(d.ramp_fraction) && d.ramp_fraction >= 0.0 && d.ramp_fraction <= 0.5, "/ramp_fraction",
-            "must be in [0, 0.5]", d.ramp_fraction);
-    require(std::isfinite(d.local_damping) && d.local_damping >= 0.0 && d.local_damping < 1.0, "/local_damping",
-            "must be in [0, 1)", d.local_damping);
-    require(std::isfinite(d.stop_fraction) && d.stop_fraction > 0.0 && d.stop_fraction < 1.0, "/stop_fraction",
-            "must be in (0, 1)", d.stop_fraction);
-    require(std::isfinite(d.max_strain) && d.max_strain > 0.0 && d.max_strain <= 0.2, "/max_strain",
-            "must be in (0, 0.2]", d.max_strain);
-    require(d.history_interval >= 1 && d.history_interval <= 100000, "/history_interval", "must be in [1, 100000]",
-            d.history_interval);
-    require(std::isfinite(d.density_scale) && d.density_scale >= 1.0 && d.density_scale <= 1e8, "/density_scale",
-            "must be in [1, 1e8]", d.density_scale);
-    require(std::isfinite(d.timestep_safety) && d.timestep_safety > 0.0 && d.timestep_safety <= 1.0,
-            "/timestep_safety", "must be in (0, 1]", d.timestep_safety);
     require(std::isfinite(d.servo_relaxation) && d.servo_relaxation > 0.0 && d.servo_relaxation <= 1.0,
             "/servo_relaxation", "must be in (0, 1]", d.servo_relaxation);
     require(std::isfinite(d.confine_tolerance) && d.confine_tolerance > 0.0 && d.confine_tolerance < 0.5,
             "/confine_tolerance", "must be in (0, 0.5)", d.confine_tolerance);
     require(d.confine_max_steps >= 100 && d.confine_max_steps <= 10'000'000, "/confine_max_steps",
             "must be in [100, 1e7]", d.confine_max_steps);
-    require(d.seeds.size() <= 64, "/seeds", "at most 64 seeds", static_cast<double>(d.seeds.size()));
 }
 
 std::uint64_t estimate_biaxial_steps(const BiaxialDef& d) {
-    const SpecimenDef& s = d.specimen;
-    const double rho = (s.density_is_bulk ? s.density / (1.0 - s.porosity) : s.density) * d.density_scale;
-    const double m_min = rho * 3.14159265358979 * 0.25 * s.d_min * s.d_min;
-    const double k = 4.0 * (s.model.linear.emod + s.model.bond.pb_emod);
-    const double dt = d.timestep_safety * std::sqrt(m_min / k);
+    const ContactModelDef& m = d.specimen.model;
     // Confined peaks come later than the UCS's: 5 x pb_ten / E covers the peak and the drop.
-    const double strain = std::min(d.max_strain, 5.0 * s.model.bond.pb_ten / std::min(s.model.linear.emod, s.model.bond.pb_emod));
-    const double per_test = strain / d.strain_rate / dt + 0.1 * d.confine_max_steps;
+    const double strain = std::min(d.max_strain, 5.0 * m.bond.pb_ten / std::min(m.linear.emod, m.bond.pb_emod));
+    const double per_test = estimate_loading_steps(d, strain) + 0.1 * d.confine_max_steps;
     const double seeds = static_cast<double>(std::max<std::size_t>(1, d.seeds.size()));
     return static_cast<std::uint64_t>(std::ceil(seeds * static_cast<double>(d.confining_pa.size()) * per_test));
 }

@@ -76,6 +76,7 @@ struct BiaxialTest {
     BondCounts cracks, cracks_at_peak;
     std::string stop_reason;            // "post_peak" or "max_strain"
     std::uint64_t confine_steps = 0, steps = 0;
+    double timestep_s = 0.0;            // [s] the loading world's step at the end
     BiaxialCurve curve;
     std::vector<std::string> warnings;
 };
@@ -90,7 +91,7 @@ struct BiaxialResult {
     std::optional<MohrCoulombFit> fit;  // over the tests' (sigma_3, sigma_1) peaks
     SpecimenStats specimen;
     double genesis_wall_s = 0.0;        // [s]
-    double timestep_s = 0.0;            // [s]
+    double timestep_s = 0.0;            // [s] the first test's
     std::vector<std::string> warnings;
     std::optional<BiaxialSpread> spread;
 };

@@ -168,37 +168,16 @@ void validate(const BrazilianDef& d) {
     validate(square);
     require(std::isfinite(d.diameter) && d.diameter >= 8.0 * d.specimen.d_max, "/diameter",
             "must hold at least 8 of the largest disks across (d_max = " + num(d.specimen.d_max) + " m)", d.diameter);
-    check::positive(d.platen_emod, "/platen_emod");
-    require(std::isfinite(d.strain_rate) && d.strain_rate > 0.0 && d.strain_rate <= 100.0, "/strain_rate",
-            "must be in (0, 100] 1/s", d.strain_rate);
-    require(std::isfinite(d.ramp_fraction) && d.ramp_fraction >= 0.0 && d.ramp_fraction <= 0.5, "/ramp_fraction",
-            "must be in [0, 0.5]", d.ramp_fraction);
-    require(std::isfinite(d.local_damping) && d.local_damping >= 0.0 && d.local_damping < 1.0, "/local_damping",
-            "must be in [0, 1)", d.local_damping);
-    require(std::isfinite(d.stop_fraction) && d.stop_fraction > 0.0 && d.stop_fraction < 1.0, "/stop_fraction",
-            "must be in (0, 1)", d.stop_fraction);
-    require(std::isfinite(d.max_strain) && d.max_strain > 0.0 && d.max_strain <= 0.2, "/max_strain",
-            "must be in (0, 0.2]", d.max_strain);
+    validate_loading(d);
     require(d.relax_steps >= 0 && d.relax_steps <= 10'000'000, "/relax_steps", "must be in [0, 1e7]", d.relax_steps);
-    require(d.history_interval >= 1 && d.history_interval <= 100000, "/history_interval", "must be in [1, 100000]",
-            d.history_interval);
-    require(std::isfinite(d.density_scale) && d.density_scale >= 1.0 && d.density_scale <= 1e8, "/density_scale",
-            "must be in [1, 1e8]", d.density_scale);
-    require(std::isfinite(d.timestep_safety) && d.timestep_safety > 0.0 && d.timestep_safety <= 1.0,
-            "/timestep_safety", "must be in (0, 1]", d.timestep_safety);
-    require(d.seeds.size() <= 64, "/seeds", "at most 64 seeds", static_cast<double>(d.seeds.size()));
 }
 
 std::uint64_t estimate_brazilian_steps(const BrazilianDef& d) {
-    const SpecimenDef& s = d.specimen;
-    const double rho = (s.density_is_bulk ? s.density / (1.0 - s.porosity) : s.density) * d.density_scale;
-    const double m_min = rho * 3.14159265358979 * 0.25 * s.d_min * s.d_min;
-    const double k = 4.0 * (s.model.linear.emod + s.model.bond.pb_emod);
-    const double dt = d.timestep_safety * std::sqrt(m_min / k);
+    const ContactModelDef& m = d.specimen.model;
     // The peak comes near sigma_t / E in strain; 3x that covers the post-peak drop.
-    const double strain = std::min(d.max_strain, 3.0 * s.model.bond.pb_ten / std::min(s.model.linear.emod, s.model.bond.pb_emod));
+    const double strain = std::min(d.max_strain, 3.0 * m.bond.pb_ten / std::min(m.linear.emod, m.bond.pb_emod));
     const double seeds = static_cast<double>(std::max<std::size_t>(1, d.seeds.size()));
-    return static_cast<std::uint64_t>(std::ceil(seeds * (strain / d.strain_rate / dt + d.relax_steps)));
+    return static_cast<std::uint64_t>(std::ceil(seeds * (estimate_loading_steps(d, strain) + d.relax_steps)));
 }
 
 BrazilianResult run_brazilian(const BrazilianDef& d, const RunContext& ctx) {

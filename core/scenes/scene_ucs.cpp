@@ -24,10 +24,6 @@ namespace {
 using check::num;
 using check::require;
 
-void in_range(double v, double lo, double hi, const std::string& field, const std::string& range) {
-    require(std::isfinite(v) && v >= lo && v <= hi, field, "must be in " + range, v);
-}
-
 // The loading world with its platens (walls 0 and 1) and lateral-strain instruments.
 struct UcsRig {
     RigSpecimen spec;
@@ -190,37 +186,16 @@ UcsDef ucs_preset(SpecimenFidelity f) {
 
 void validate(const UcsDef& d) {
     validate(d.specimen);
-    require(std::isfinite(d.platen_emod) && d.platen_emod > 0.0, "/platen_emod", "must be > 0", d.platen_emod);
-    require(std::isfinite(d.strain_rate) && d.strain_rate > 0.0 && d.strain_rate <= 100.0, "/strain_rate",
-            "must be in (0, 100] 1/s", d.strain_rate);
-    in_range(d.ramp_fraction, 0.0, 0.5, "/ramp_fraction", "[0, 0.5]");
-    require(std::isfinite(d.local_damping) && d.local_damping >= 0.0 && d.local_damping < 1.0, "/local_damping",
-            "must be in [0, 1)", d.local_damping);
-    require(std::isfinite(d.stop_fraction) && d.stop_fraction > 0.0 && d.stop_fraction < 1.0, "/stop_fraction",
-            "must be in (0, 1)", d.stop_fraction);
-    require(std::isfinite(d.max_strain) && d.max_strain > 0.0 && d.max_strain <= 0.2, "/max_strain",
-            "must be in (0, 0.2]", d.max_strain);
-    require(d.history_interval >= 1 && d.history_interval <= 100000, "/history_interval", "must be in [1, 100000]",
-            d.history_interval);
-    require(std::isfinite(d.density_scale) && d.density_scale >= 1.0 && d.density_scale <= 1e8, "/density_scale",
-            "must be in [1, 1e8]", d.density_scale);
-    require(std::isfinite(d.timestep_safety) && d.timestep_safety > 0.0 && d.timestep_safety <= 1.0,
-            "/timestep_safety", "must be in (0, 1]", d.timestep_safety);
-    require(d.seeds.size() <= 64, "/seeds", "at most 64 seeds", static_cast<double>(d.seeds.size()));
+    validate_loading(d);
 }
 
 std::uint64_t estimate_ucs_steps(const UcsDef& d) {
-    const SpecimenDef& s = d.specimen;
-    const double rho = (s.density_is_bulk ? s.density / (1.0 - s.porosity) : s.density) * d.density_scale;
-    const double m_min = rho * 3.14159265358979 * 0.25 * s.d_min * s.d_min;
-    const double k = 4.0 * (s.model.linear.emod +
-                            (s.model.kind == ContactModelKind::linearpbond ? s.model.bond.pb_emod : 0.0));
-    const double dt = d.timestep_safety * std::sqrt(m_min / k);
+    const ContactModelDef& m = d.specimen.model;
     double strain = d.max_strain;
-    if (s.model.kind == ContactModelKind::linearpbond)
-        strain = std::min(strain, 3.0 * s.model.bond.pb_ten / std::min(s.model.linear.emod, s.model.bond.pb_emod));
+    if (m.kind == ContactModelKind::linearpbond)  // the peak near pb_ten / E; 3x covers the drop
+        strain = std::min(strain, 3.0 * m.bond.pb_ten / std::min(m.linear.emod, m.bond.pb_emod));
     const double seeds = static_cast<double>(std::max<std::size_t>(1, d.seeds.size()));
-    return static_cast<std::uint64_t>(std::ceil(seeds * strain / d.strain_rate / dt));
+    return static_cast<std::uint64_t>(std::ceil(seeds * estimate_loading_steps(d, strain)));
 }
 
 UcsResult run_ucs(const UcsDef& d, const RunContext& ctx) {

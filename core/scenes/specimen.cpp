@@ -43,6 +43,7 @@
 
 #include "core/error.h"
 #include "core/validation.h"
+#include "core/scenes/placement_grid.h"
 #include "core/scenes/genesis_scene.h"
 #include "core/scenes/scene_custom.h"
 #include "core/scenes/specimen_cache.h"
@@ -126,6 +127,9 @@ private:
     }
 
     void place();
+    void draw_radii(std::mt19937_64& rng);
+    void scatter_disks(std::mt19937_64& rng);
+    void add_vessel();
     void grow();
     void set_stress(double budget_factor, double f0, double f1);
     struct Tiles {
@@ -189,19 +193,26 @@ void Genesis::check_finite() const {
 }
 
 
+// Genesis stage 1, placement (P&C step 1): draw the radii, scatter the disks at reduced size
+// without overlaps, close them in the vessel. The stages share one generator, in this order.
 void Genesis::place() {
-    const double w = def_.width, h = def_.height;
-    area_ = w * h;
+    std::mt19937_64 rng(def_.seed);
+    draw_radii(rng);
+    scatter_disks(rng);
+    add_vessel();
+}
+
+// The target radii: uniform diameters in [d_min, d_max], scaled to the exact target porosity.
+void Genesis::draw_radii(std::mt19937_64& rng) {
+    area_ = def_.width * def_.height;
     grain_density_ = def_.density_is_bulk ? def_.density / (1.0 - def_.porosity) : def_.density;
     const std::size_t n = estimate_particle_count(def_);
-    std::mt19937_64 rng(def_.seed);
     target_radius_.resize(n);
     double solid = 0.0;
     for (auto& r : target_radius_) {
         r = 0.5 * (def_.d_min + (def_.d_max - def_.d_min) * uniform01(rng));
         solid += pi * r * r;
     }
-    // exact target porosity
     const double s = std::sqrt((1.0 - def_.porosity) * area_ / solid);
     double dsum = 0.0;
     for (auto& r : target_radius_) {
@@ -209,42 +220,18 @@ void Genesis::place() {
         dsum += 2.0 * r;
     }
     d_mean_ = dsum / static_cast<double>(n);
-    n_across_ = std::max(w, h) / d_mean_;
+    n_across_ = std::max(def_.width, def_.height) / d_mean_;
     n_budget_ = std::min(n_across_, 100.0);
+}
 
-    // Random sequential addition at reduced size on a cell grid (cells >= one reduced diameter).
+// Random sequential addition at initial_scale of the target radii: up to 500 tries per disk for
+// a spot that overlaps no disk placed before; a disk that finds none is left overlapping (growth
+// pushes it out).
+void Genesis::scatter_disks(std::mt19937_64& rng) {
+    const double w = def_.width, h = def_.height;
+    const std::size_t n = target_radius_.size();
     const double rmax = *std::max_element(target_radius_.begin(), target_radius_.end()) * initial_scale;
-    const double cell = 2.0 * rmax;
-    const auto nx = static_cast<std::size_t>(std::max(1.0, std::floor(w / cell)));
-    const auto ny = static_cast<std::size_t>(std::max(1.0, std::floor(h / cell)));
-    const double cw = w / static_cast<double>(nx), ch = h / static_cast<double>(ny);
-    std::vector<std::vector<std::uint32_t>> cells(nx * ny);
-    std::vector<double> px, py, pr;
-    px.reserve(n);
-    py.reserve(n);
-    pr.reserve(n);
-    auto fits = [&](double x, double y, double r) {
-        const auto cx = static_cast<long>(std::min(x / cw, static_cast<double>(nx) - 1.0));
-        const auto cy = static_cast<long>(std::min(y / ch, static_cast<double>(ny) - 1.0));
-        for (long dy = -1; dy <= 1; ++dy) {
-            const long yy = cy + dy;
-            if (yy < 0 || yy >= static_cast<long>(ny)) continue;
-            for (long dx = -1; dx <= 1; ++dx) {
-                long xx = cx + dx;
-                if (def_.periodic_x) xx = (xx + static_cast<long>(nx)) % static_cast<long>(nx);
-                else if (xx < 0 || xx >= static_cast<long>(nx)) continue;
-                for (auto k : cells[static_cast<std::size_t>(yy) * nx + static_cast<std::size_t>(xx)]) {
-                    double ddx = px[k] - x;
-                    if (def_.periodic_x) ddx -= w * std::round(ddx / w);
-                    const double ddy = py[k] - y;
-                    const double rr = pr[k] + r;
-                    if (ddx * ddx + ddy * ddy < rr * rr) return false;
-                }
-            }
-            if (nx < 3 && def_.periodic_x) break;  // tiny periodic boxes: cells repeat, checked once
-        }
-        return true;
-    };
+    PlacementGrid grid(w, h, 2.0 * rmax, def_.periodic_x, n);
     Bodies& b = world_.bodies();
     b.reserve(n);
     std::size_t forced = 0;
@@ -255,21 +242,19 @@ void Genesis::place() {
         for (int attempt = 0; attempt < 500 && !ok; ++attempt) {
             x = def_.periodic_x ? w * uniform01(rng) : r + (w - 2.0 * r) * uniform01(rng);
             y = r + (h - 2.0 * r) * uniform01(rng);
-            ok = fits(x, y, r);
+            ok = grid.fits(x, y, r);
         }
-        if (!ok) ++forced;  // left overlapping: growth pushes it out
-        const auto cx = static_cast<std::size_t>(std::min(x / cw, static_cast<double>(nx) - 1.0));
-        const auto cy = static_cast<std::size_t>(std::min(y / ch, static_cast<double>(ny) - 1.0));
-        cells[cy * nx + cx].push_back(static_cast<std::uint32_t>(i));
-        px.push_back(x);
-        py.push_back(y);
-        pr.push_back(r);
+        if (!ok) ++forced;
+        grid.add(x, y, r);
         const auto id = b.add(x, y, r, grain_density_);
         b.local_damping[id] = def_.local_damping;
     }
     if (forced > 0) log(std::to_string(forced) + " disks placed with overlaps");
+}
 
-    // The vessel: frictionless walls of the particles' modulus; servo fields set in phase 4.
+// The vessel: frictionless walls of the particles' modulus; servo fields set in phase 4.
+void Genesis::add_vessel() {
+    const double w = def_.width, h = def_.height;
     WallMaterial m;
     m.emod = def_.model.linear.emod;
     m.fric = 0.0;

@@ -57,7 +57,38 @@ std::string body_bytes(const Bodies& b) {
     return s;
 }
 
+std::uint64_t fnv1a(const std::string& bytes, std::uint64_t h = 1469598103934665603ull) {
+    for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+    return h;
+}
+
+// Every body array and every contact key and bond state of a specimen.
+std::uint64_t specimen_hash(const Specimen& s) {
+    std::string bytes = body_bytes(s.bodies);
+    bytes.append(reinterpret_cast<const char*>(s.contacts.key.data()), s.contacts.key.size() * sizeof(std::uint64_t));
+    for (const auto& st : s.contacts.state)
+        bytes.append(reinterpret_cast<const char*>(&st.pb_fn), sizeof st.pb_fn);
+    return fnv1a(bytes);
+}
+
+// Set from the printed values when genesis or the engine changes on purpose (STYLE §11); the
+// refactor of Genesis::place into stages (draw_radii, scatter_disks, add_vessel) kept them.
+constexpr std::uint64_t kTinyHash = 796860237173885476ull;
+constexpr std::uint64_t kTinyPeriodicHash = 10881172668738049533ull;
+
 }  // namespace
+
+TEST(Genesis, TinySpecimensReproduceTheirRecordedHashes) {
+    SpecimenDef periodic = tiny(2);
+    periodic.width = 0.03;
+    periodic.periodic_x = true;
+    const std::uint64_t a = specimen_hash(generate_specimen(tiny(7), RunContext{}));
+    const std::uint64_t b = specimen_hash(generate_specimen(periodic, RunContext{}));
+    std::printf("[ report ] tiny specimen hash %lluull, periodic %lluull\n", static_cast<unsigned long long>(a),
+                static_cast<unsigned long long>(b));
+    EXPECT_EQ(a, kTinyHash);
+    EXPECT_EQ(b, kTinyPeriodicHash);
+}
 
 TEST(Genesis, BadParametersNameTheField) {
     SpecimenDef d;
