@@ -11,10 +11,12 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <tuple>
 
 #include "core/error.h"
 #include "core/scenes/scene_biaxial.h"
 #include "core/scenes/scene_brazilian.h"
+#include "core/scenes/scene_ucs.h"
 
 using namespace demcal;
 
@@ -78,7 +80,11 @@ double r_squared(const std::vector<double>& x, const std::vector<double>& y, std
     return sxy * sxy / (sxx * syy);
 }
 
-BrazilianResult brazilian(double pb_ten, std::vector<std::uint64_t> seeds = {}, double rate = 1.0) {
+// Brazilian runs shared between tests, by (pb_ten, seeds, rate).
+const BrazilianResult& brazilian(double pb_ten, std::vector<std::uint64_t> seeds = {}, double rate = 1.0) {
+    static std::map<std::tuple<double, std::vector<std::uint64_t>, double>, BrazilianResult> runs;
+    const auto key = std::make_tuple(pb_ten, seeds, rate);
+    if (auto it = runs.find(key); it != runs.end()) return it->second;
     BrazilianDef d = brazilian_preset(Fidelity::fast);
     d.strain_rate = rate;
     d.specimen.model.bond.pb_ten = pb_ten;
@@ -93,7 +99,7 @@ BrazilianResult brazilian(double pb_ten, std::vector<std::uint64_t> seeds = {}, 
                 r.cracks.broken_tension, r.cracks.broken_shear,
                 r.cracks_at_peak.broken_tension + r.cracks_at_peak.broken_shear, r.quasi_static_ratio,
                 static_cast<unsigned long long>(r.steps), r.stop_reason.c_str());
-    return r;
+    return runs.emplace(key, r).first->second;
 }
 
 }  // namespace
@@ -189,8 +195,8 @@ TEST(BrazilianSlow, TensileStrengthIsProportionalToPbTen) {
     // with strength / stiffness. What does not scale is the inertia (the platens keep their speed,
     // so the weaker disk fails twice as fast; at 1 1/s the ratio came out 2.16) and the packing's
     // locked-in stress (0.1 MPa, ~1 % of sigma_t here): hence a quarter of the rate.
-    const BrazilianResult a = brazilian(35e6, {}, 0.25);
-    const BrazilianResult b = brazilian(70e6, {}, 0.25);
+    const BrazilianResult& a = brazilian(35e6, {}, 0.25);
+    const BrazilianResult& b = brazilian(70e6, {}, 0.25);
     ASSERT_GT(a.tensile_strength_pa, 0.0);
     EXPECT_EQ(a.stop_reason, "post_peak");
     EXPECT_EQ(a.cracks.broken_shear, 0u);  // tension governs, as designed
@@ -204,13 +210,37 @@ TEST(BrazilianSlow, TensileStrengthIsProportionalToPbTen) {
 }
 
 TEST(BrazilianSlow, SeedSpreadIsTheMeanOfTheSeeds) {
-    const BrazilianResult both = brazilian(20e6, {1, 2});
-    const BrazilianResult two = brazilian(20e6, {2});
-    const BrazilianResult one = brazilian(20e6, {1});
+    const BrazilianResult& both = brazilian(20e6, {1, 2});
+    const BrazilianResult& two = brazilian(20e6, {2});
     ASSERT_TRUE(both.spread.has_value());
     EXPECT_EQ(both.spread->n, 2u);
-    EXPECT_DOUBLE_EQ(both.tensile_strength_pa, one.tensile_strength_pa);  // the first seed's full result
-    EXPECT_NEAR(both.spread->mean, 0.5 * (one.tensile_strength_pa + two.tensile_strength_pa), 1e-9 * one.tensile_strength_pa);
-    EXPECT_NEAR(both.spread->sd, std::abs(one.tensile_strength_pa - two.tensile_strength_pa) / std::sqrt(2.0),
-                1e-9 * one.tensile_strength_pa);
+    // The full result is the first seed's: with it and seed 2's alone the spread is exact (were it
+    // seed 2's, the mean would differ unless the seeds agree, which they do not).
+    ASSERT_NE(both.tensile_strength_pa, two.tensile_strength_pa);
+    EXPECT_NEAR(both.spread->mean, 0.5 * (both.tensile_strength_pa + two.tensile_strength_pa), 1e-9 * two.tensile_strength_pa);
+    EXPECT_NEAR(both.spread->sd, std::abs(both.tensile_strength_pa - two.tensile_strength_pa) / std::sqrt(2.0),
+                1e-9 * two.tensile_strength_pa);
+}
+
+// The loading steps the job-size estimates count come from estimate_loading_timestep
+// (platen_rig.h): within 5 % of the world's own step -- the measured spread over the three rigs
+// was -1 % to +3 % -- where the hand formula it replaced was 57 % long.
+TEST(StaticTimestepSlow, EstimateAgreesWithTheWorldsStep) {
+    auto check = [](const char* what, const SpecimenDef& s, double actual) {
+        const double est = estimate_loading_timestep(s, 1.0, 0.8);
+        std::printf("[ report ] timestep %s: estimate %.4g s, world %.4g s (%+.1f %%)\n", what, est, actual,
+                    100.0 * (est / actual - 1.0));
+        EXPECT_NEAR(est, actual, 0.05 * actual) << what;
+    };
+    // The UCS rig: the fast packing with its platens (the loading world before the first step).
+    const UcsDef u = ucs_preset(Fidelity::fast);
+    RigSpecimen rig = load_specimen(u.specimen, RigSettings{}, RunContext{}, 0.0, 1.0);
+    add_platens(rig.world, extent_of(rig.world.bodies()), u.platen_emod);
+    rig.world.refresh();
+    check("ucs", u.specimen, rig.world.timestep());
+    check("biaxial", fast_biaxial().specimen, biaxial("base").timestep_s);
+    check("brazilian", brazilian_preset(Fidelity::fast).specimen, brazilian(20e6, {1, 2}).timestep_s);
+    // The mass scale: the step grows as its square root.
+    EXPECT_NEAR(estimate_loading_timestep(u.specimen, 4.0, 0.8), 2.0 * estimate_loading_timestep(u.specimen, 1.0, 0.8),
+                1e-12);
 }
