@@ -316,3 +316,27 @@ TEST_F(RouterTest, JobInputsAtEveryState) {
     call(http::verb::delete_, "/jobs/" + id);  // dismissed: still there
     EXPECT_EQ(body(call(http::verb::get, "/jobs/" + id + "/inputs"))["inputs"]["steps"], 2000);
 }
+
+// The job-size cap bounds one run on a worker: a calibrate_static counts its largest child, not
+// max_runs x its trial, so the fast Table 3.2 calibration at the paper's 0.05 1/s fits the
+// default cap (before: 10 x (ucs + 3 biaxial tests) > 2e10) while a child too big for the cap
+// still refuses the calibration.
+TEST_F(RouterTest, DefaultFastCalibrateStaticFitsTheDefaultCap) {
+    const json table32 = {{"fidelity", "fast"},
+                          {"targets", {{"ucs_pa", 68.6e6}, {"youngs_pa", 67.8e9}, {"poisson", 0.25}, {"friction_angle_deg", 30.0}}}};
+    auto ok = call(http::verb::post, "/processes/calibrate_static/execution", json{{"inputs", table32}}.dump());
+    EXPECT_EQ(ok.result_int(), 201u) << ok.body();
+    const double cost = demcal::io::estimate_cost("calibrate_static", table32);
+    const demcal::io::Plan p = demcal::io::plan("calibrate_static", table32, {});
+    double largest = 0.0;
+    for (const auto& c : p.next) {
+        const double child = demcal::io::estimate_cost(c["scene"].get<std::string>(), c["params"]);
+        EXPECT_LE(child, cost * (1 + 1e-12));
+        largest = std::max(largest, child);
+    }
+    EXPECT_NEAR(cost, largest, 1e-9 * largest);  // the largest child, genesis included
+    EXPECT_LT(cost, config.max_cost);
+    config.max_cost = 0.5 * cost;
+    router = std::make_unique<Router>(config, store, control);
+    expect_problem(call(http::verb::post, "/processes/calibrate_static/execution", json{{"inputs", table32}}.dump()), 422);
+}
