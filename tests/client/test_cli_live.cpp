@@ -177,3 +177,43 @@ TEST_F(CliLive, CancelIsNotDeleteAndExitCodesAreHonest) {
     ASSERT_EQ(j.code, exit_ok) << j.err;
     EXPECT_TRUE(json::parse(j.out)["inputs"].contains("emod"));
 }
+
+// The same workflow against the real demcal-run at fast fidelity (the fake runner above measures
+// nothing): the calibration's children measure the model, the sweep and the calibration run real
+// waves on the calibrated model. Kept to a few minutes: two calibration trials at 2 1/s and two
+// confinements, a one-point sweep and a two-run calibration.
+TEST_F(CliLive, WorkflowPaperRunsOnTheRealRunner) {
+    TempDir real_dir;
+    ServerProcess real(real_dir.str(), {"--workers", "2"}, demcal::test::real_runner());
+    auto r = cli(real.url(), {"--json", "workflow", "paper", "--fidelity", "fast", "--static-set", "strain_rate=2",
+                              "--static-set", "max_runs=2", "--static-set", "confining_pa=[1e6,10e6]", "--sweep-set",
+                              "dp_nratio_values=[0.2]", "--calibrate-set", "max_runs=2", "--timeout", "900"});
+    ASSERT_EQ(r.code, exit_ok) << r.err;
+    const json s = json::parse(r.out);
+    const json& cs = s["calibrate_static"];
+    std::printf("[ report ] workflow on demcal-run: calibrate_static %s after %d trials, achieved %s; sweep eta0 %s; "
+                "calibrate %s beta_n %s\n",
+                cs["status"].get<std::string>().c_str(), cs["iterations"].get<int>(), cs["achieved"].dump().c_str(),
+                s["sweep"]["eta0_peak"].dump().c_str(), s["calibrate"]["status"].dump().c_str(),
+                s["calibrate"]["beta_n"].dump().c_str());
+    // Two trials of ucs + biaxial ran and measured every Table 3.2 target.
+    EXPECT_TRUE(cs["status"] == "converged" || cs["status"] == "exhausted" || cs["status"] == "unreachable") << cs.dump();
+    EXPECT_GE(cs["iterations"].get<int>(), 1);
+    EXPECT_LE(cs["iterations"].get<int>(), 2);
+    for (const char* k : {"ucs_pa", "youngs_pa", "poisson", "friction_angle_deg"}) EXPECT_TRUE(cs["achieved"].contains(k)) << k;
+    EXPECT_GT(cs["achieved"]["ucs_pa"].get<double>(), 1e6);
+    EXPECT_GT(cs["achieved"]["youngs_pa"].get<double>(), 1e9);
+    EXPECT_GT(cs["achieved"]["friction_angle_deg"].get<double>(), 0.0);
+    // The waves ran on the calibrated model and measured an attenuation.
+    ASSERT_EQ(s["sweep"]["rows"].size(), 2u);
+    for (const auto& row : s["sweep"]["rows"]) EXPECT_TRUE(row.dump().find("eta") != std::string::npos) << row.dump();
+    EXPECT_TRUE(s["sweep"]["eta0_peak"].is_number());
+    EXPECT_FALSE(s["calibrate"]["status"].get<std::string>().empty());
+    for (const char* stage : {"sweep", "calibrate"}) {
+        auto st = cli(real.url(), {"--json", "result", s[stage]["job"].get<std::string>(), "--get", "provenance.params"});
+        ASSERT_EQ(st.code, exit_ok) << st.err;
+        const json used = json::parse(st.out);
+        EXPECT_EQ(used["emod"], cs["free_parameters"]["emod"]) << stage;
+        EXPECT_EQ(used["pb_ten"], cs["free_parameters"]["pb_ten"]) << stage;
+    }
+}
