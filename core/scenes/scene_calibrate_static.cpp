@@ -239,8 +239,15 @@ Eigen::MatrixXd prior_jacobian(const Problem& pr, const Eigen::VectorXd& x) {
                 if (c_kr >= 0) j(r, c_kr) = std::max(0.05, 4.0 * kappa / ((3.0 * kappa + 1.0) * (3.0 * kappa + 1.0)));
                 break;
             case StaticProperty::friction_angle_deg:
-                if (c_fa >= 0) j(r, c_fa) = 0.5 * fa;
+                // Measured on the fast specimen over 1-20 MPa (tests/core/test_static.cpp): where
+                // bonds fail in shear pb_fa 10 -> 50 deg moved phi 20.0 -> 28.6 deg (~0.2 deg/deg;
+                // where they fail in tension, ~0: the runs correct it). The cohesion / tension
+                // ratio decides which failure governs: ratio 2.1 (Table 3.1) gave 37.8 deg, ratio
+                // 0.29 ~24 deg at pb_fa 30 (interpolated), ~6.7 deg per unit of ln ratio.
+                if (c_fa >= 0) j(r, c_fa) = 0.2 * fa;
                 if (c_fric >= 0) j(r, c_fric) = 5.0;
+                if (c_coh >= 0) j(r, c_coh) = 6.0;
+                if (c_ten >= 0) j(r, c_ten) = -6.0;
                 break;
             case StaticProperty::tensile_strength_pa:
                 if (c_ten >= 0) j(r, c_ten) = 1.0;

@@ -16,8 +16,9 @@
 //       trial since the best one that made things worse, and clamped to the bounds.
 // Scaling laws (the prior, exact for a quasi-static bonded assembly): E ∝ emod at fixed ratios,
 // strengths ∝ pb_ten, pb_coh (UCS split between them, sigma_t on pb_ten), nu from kratio by the 2D
-// uniform-strain estimate d nu / d ln kappa = 4 kappa / (3 kappa + 1)^2, phi rising with pb_fa and
-// fric. So the first step is the scaling-law step, and the runs then correct what the laws miss.
+// uniform-strain estimate d nu / d ln kappa = 4 kappa / (3 kappa + 1)^2; phi (measured slopes, not
+// laws: the .cpp) rising with pb_fa, fric and the cohesion / tension ratio pb_coh / pb_ten, which
+// decides whether bonds fail in tension (high phi, pb_fa inert) or in shear. So the first step is the scaling-law step, and the runs then correct what the laws miss.
 // Stop: every target within its tolerance (`converged`); max_runs trials (`exhausted`); or a step
 // that cannot move because every parameter the missing targets depend on sits at its bound, or
 // no free parameter moves them (`unreachable`, with the reason).

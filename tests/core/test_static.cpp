@@ -42,6 +42,9 @@ const BiaxialResult& biaxial(const std::string& variant) {
         d.confining_pa = {1e6, 20e6};
         d.specimen.model.bond.pb_fa = variant == "shear pb_fa 10" ? 10.0 : 50.0;
     }
+    // Table 3.1's tension-governed bonds (pb_coh / pb_ten = 2.1, pb_fa 30) over the shear
+    // variants' confinements.
+    if (variant == "tension") d.confining_pa = {1e6, 20e6};
     // Unbonded (granular): the contact friction alone holds the assembly together.
     if (variant.starts_with("granular")) {
         d.specimen.model.kind = ContactModelKind::linear;
@@ -168,6 +171,24 @@ TEST(BiaxialSlow, FrictionAngleRisesWithPbFaWhereBondsFailInShear) {
     // (~1.9 MPa) moves N_phi by 0.1 and phi by ~0.7 deg; measured: 31.6 -> 34.1 deg.
     EXPECT_GT(hi.fit->friction_angle_deg, lo.fit->friction_angle_deg + 1.0);
     EXPECT_GT(hi.tests[1].cracks_at_peak.broken_shear, 0u);  // shear failure is what pb_fa acts on
+}
+
+// Issue 11, Table 3.2: on Table 3.1's bonds phi came out ~36 deg and pb_fa barely moves it, since
+// the bonds fail in tension. Why the cohesion / tension ratio moves it instead: a bond fails in
+// shear when tau >= c - sigma tan(pb_fa), in tension when sigma >= pb_ten. With c >> pb_ten
+// (ratio 2.1) tension governs; confinement closes the lateral tensile cracks that make the peak,
+// so sigma_1 rises steeply with sigma_3 (high phi). Lowering c towards pb_ten brings shear
+// failure in, whose strength rises with compression only by tan(pb_fa): phi falls towards what
+// pb_fa sets. So phi is moved by the ratio (and then by pb_fa), and the ratio's direction is
+// tested here: Table 3.1's ratio 2.1 at pb_fa 30 against ratio 0.29 at the larger pb_fa 50,
+// both over 1-20 MPa (envelope noise ~0.7 deg, see above).
+TEST(BiaxialSlow, FrictionAngleFallsWithTheCohesionToTensionRatio) {
+    const BiaxialResult& tension = biaxial("tension");
+    const BiaxialResult& shear = biaxial("shear pb_fa 50");
+    ASSERT_TRUE(tension.fit && shear.fit);
+    EXPECT_GT(tension.fit->friction_angle_deg, shear.fit->friction_angle_deg + 1.0);
+    const BondCounts& t = tension.tests[1].cracks_at_peak;
+    EXPECT_GT(t.broken_tension, t.broken_shear);  // tension governs Table 3.1's bonds
 }
 
 TEST(BiaxialSlow, FrictionAngleRisesWithFricInAnUnbondedAssembly) {

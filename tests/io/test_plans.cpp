@@ -129,3 +129,23 @@ TEST(ModelFrom, TheCalibratedParametersBecomeTheScenesUnlessNamed) {
     ASSERT_FALSE(e2.empty());
     EXPECT_EQ(e2.front().pointer, "/model_from/emod");
 }
+
+// Issue 11, Table 3.2: phi above its target on tension-governed bonds. With fric and the
+// cohesion / tension ratio free (pb_fa not), the first step lowers the ratio pb_coh / pb_ten --
+// which brings shear failure in and lowers phi (tests/core/test_static.cpp measures it) -- and
+// fric, while keeping pb_ten x pb_coh (the UCS's prior) where the on-target UCS needs it.
+TEST(CalibrateStaticPlan, PhiTooHighLowersTheCohesionToTensionRatio) {
+    const json params = {{"fidelity", "fast"},
+                         {"targets", {{"ucs_pa", 120e6}, {"friction_angle_deg", 30.0}}},
+                         {"free", {"pb_ten", "pb_coh", "fric"}}};
+    demcal::io::Plan p = demcal::io::plan("calibrate_static", params, {});
+    ASSERT_EQ(p.next.size(), 2u);  // a ucs and a biaxial
+    const json biaxial = {{"scene", "biaxial"}, {"friction_angle_deg", 36.0}};
+    p = demcal::io::plan("calibrate_static", params, {fake_ucs(120e6, 70e9, 0.2), biaxial});
+    ASSERT_EQ(p.next.size(), 2u);
+    const json& next = p.next[0]["params"];
+    const double ten = next["pb_ten"], coh = next["pb_coh"], fric = next["fric"];
+    EXPECT_LT(coh / ten, 0.95 * 150e6 / 70e6);
+    EXPECT_LT(fric, 0.4);
+    EXPECT_NEAR(std::log(ten * coh), std::log(70e6 * 150e6), 0.01);
+}
