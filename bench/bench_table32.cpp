@@ -5,6 +5,7 @@
 // time, then one JSON line (the calibrate_static result). Run once: it takes minutes.
 //
 //   bench_table32 [--strain-rate R] [--max-runs N] [--threads T] [--fidelity paper|standard|fast]
+//                 [--free emod,kratio,pb_ten,pb_coh,fric]   (the free set; default calibrate_static's)
 //
 // --strain-rate defaults to the paper's 0.05 1/s; 1.0 changes the fast specimen's UCS and E by
 // < 0.1 % (tests/core/test_static.cpp) at a twentieth of the cost.
@@ -21,26 +22,38 @@
 int main(int argc, char** argv) {
     double rate = 0.05;
     int max_runs = 10, threads = 2;
-    std::string fidelity = "paper";
+    std::string fidelity = "paper", free;
     for (int k = 1; k + 1 < argc; k += 2) {
         if (!std::strcmp(argv[k], "--strain-rate")) rate = std::atof(argv[k + 1]);
         else if (!std::strcmp(argv[k], "--max-runs")) max_runs = std::atoi(argv[k + 1]);
         else if (!std::strcmp(argv[k], "--threads")) threads = std::atoi(argv[k + 1]);
         else if (!std::strcmp(argv[k], "--fidelity")) fidelity = argv[k + 1];
+        else if (!std::strcmp(argv[k], "--free")) free = argv[k + 1];
     }
     const nlohmann::json params = {
         {"fidelity", fidelity},
         {"strain_rate", rate},
         {"targets", {{"ucs_pa", 68.6e6}, {"youngs_pa", 67.8e9}, {"poisson", 0.25}, {"friction_angle_deg", 30.0}}},
         {"max_runs", max_runs}};
+    nlohmann::json params_free = params;
+    if (!free.empty()) {
+        nlohmann::json names = nlohmann::json::array();
+        for (std::size_t a = 0, b; a <= free.size(); a = b + 1) {
+            b = free.find(',', a);
+            if (b == std::string::npos) b = free.size();
+            names.push_back(free.substr(a, b - a));
+        }
+        params_free["free"] = names;
+    }
     demcal::RunContext ctx;
     ctx.threads = threads;  // the children of one trial (ucs, biaxial) run side by side
     ctx.log = [](demcal::LogLevel, std::string_view m) { std::cerr << m << '\n'; };
     const auto t0 = std::chrono::steady_clock::now();
-    demcal::io::Job job{"calibrate_static", params};
+    demcal::io::Job job{"calibrate_static", params_free};
     const nlohmann::json r = demcal::io::run_job(job, ctx);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("Table 3.2 by calibrate_static (%s specimen, strain rate %g 1/s)\n", fidelity.c_str(), rate);
+    std::printf("Table 3.2 by calibrate_static (%s specimen, strain rate %g 1/s, free %s)\n", fidelity.c_str(), rate,
+                free.empty() ? "default" : free.c_str());
     int trial = 0;
     for (const auto& h : r["history"]) std::printf("  trial %d: %s -> %s\n", trial++, h["parameters"].dump().c_str(), h["measured"].dump().c_str());
     std::printf("status: %s (%s)\n", r["status"].get<std::string>().c_str(), r["reason"].get<std::string>().c_str());
