@@ -160,7 +160,7 @@ TEST(BiaxialSlow, UnbreakableFrictionlessSpecimenIsElastic) {
 
 // On Table 3.1's bonds (tension-governed: pb_coh / pb_ten = 2.1, every UCS crack tensile) the peak
 // envelope barely depends on fric or pb_fa; measured on the fast specimen at 1 and 10 MPa, fric 0.8
-// gave phi 26.0 deg and pb_fa 50 gave 29.6 deg against 31.6 deg, inside the two-point envelope's
+// gave phi 26.0 deg and pb_fa 50 gave 29.6 deg against 31.6 deg (previous engine; now 36.1 deg), inside the two-point envelope's
 // noise (a 2 % change of one peak moves phi by ~3 deg). So each parameter is tested where it
 // governs the peak: pb_fa on shear-governed bonds, fric on an unbonded assembly.
 TEST(BiaxialSlow, FrictionAngleRisesWithPbFaWhereBondsFailInShear) {
@@ -168,7 +168,8 @@ TEST(BiaxialSlow, FrictionAngleRisesWithPbFaWhereBondsFailInShear) {
     const BiaxialResult& hi = biaxial("shear pb_fa 50");
     ASSERT_TRUE(lo.fit && hi.fit);
     // Noise floor of a two-point envelope over 1-20 MPa: a 2 % change of the 20 MPa peak
-    // (~1.9 MPa) moves N_phi by 0.1 and phi by ~0.7 deg; measured: 31.6 -> 34.1 deg.
+    // (~1.9 MPa) moves N_phi by 0.1 and phi by ~0.7 deg; measured: 20.0 -> 28.6 deg (31.6 -> 34.1
+    // with the previous engine).
     EXPECT_GT(hi.fit->friction_angle_deg, lo.fit->friction_angle_deg + 1.0);
     EXPECT_GT(hi.tests[1].cracks_at_peak.broken_shear, 0u);  // shear failure is what pb_fa acts on
 }
@@ -195,7 +196,7 @@ TEST(BiaxialSlow, FrictionAngleRisesWithFricInAnUnbondedAssembly) {
     const BiaxialResult& lo = biaxial("granular fric 0.2");
     const BiaxialResult& hi = biaxial("granular fric 0.8");
     ASSERT_TRUE(lo.fit && hi.fit);
-    // Measured: 22.0 -> 31.6 deg, far above the envelope's noise (~1 deg, see above).
+    // Measured: 17.0 -> 33.3 deg (22.0 -> 31.6 with the previous engine), far above the envelope's noise (~1 deg, see above).
     EXPECT_GT(hi.fit->friction_angle_deg, lo.fit->friction_angle_deg + 3.0);
     EXPECT_LT(std::abs(lo.fit->cohesion_pa), 0.5e6);  // no bonds: (almost) no cohesion
 }
