@@ -4,6 +4,7 @@
 add_library(demcal_core STATIC
   # engine/: bodies, contacts, the world's step, the neighbour grid, probes
   engine/contact_model.cpp
+  engine/contact_store.cpp
   engine/neighbor_grid.cpp
   engine/world.cpp
   engine/probes.cpp
@@ -11,6 +12,7 @@ add_library(demcal_core STATIC
   engine/timestep_estimate.cpp
   # scenes/: one file per scene (plain functions over plain Def/Result structs)
   scenes/scene_custom.cpp
+  scenes/placement_grid.cpp
   scenes/specimen.cpp
   scenes/specimen_cache.cpp
   scenes/genesis_scene.cpp
