@@ -13,8 +13,13 @@ build: deps
 	cmake --preset release >/dev/null
 	cmake --build --preset release -j $(JOBS)
 
+# One more test than cores: several integration tests spend most of their time waiting (a Slurm
+# time limit is at least a minute, servers wait on their children), so a spare slot keeps both
+# cores busy.
+TEST_JOBS ?= $(shell echo $$(( $(JOBS) + 1 )))
+
 test-release: build
-	ctest --preset release -j $(JOBS)
+	ctest --preset release -j $(TEST_JOBS)
 
 # The unit tests again under AddressSanitizer + UndefinedBehaviorSanitizer (slow and
 # integration tests excluded: the release run covers them).
