@@ -77,6 +77,7 @@ struct BiaxialTest {
     BondCounts cracks, cracks_at_peak;
     std::string stop_reason;            // "post_peak" or "max_strain"
     std::uint64_t confine_steps = 0, steps = 0;
+    double timestep_s = 0.0;            // [s] the loading world's step at the end
     BiaxialCurve curve;
     std::vector<std::string> warnings;
     std::vector<ParticleSnapshot> snapshots;  // "peak", "end" while the test runs; then moved to the result's
@@ -92,7 +93,7 @@ struct BiaxialResult {
     std::optional<MohrCoulombFit> fit;  // over the tests' (sigma_3, sigma_1) peaks
     SpecimenStats specimen;
     double genesis_wall_s = 0.0;        // [s]
-    double timestep_s = 0.0;            // [s]
+    double timestep_s = 0.0;            // [s] the first test's
     std::vector<std::string> warnings;
     std::optional<BiaxialSpread> spread;
     // Per test k (1, 2, ... in the order of confining_pa; the first seed's): "peak_k" and "end_k",

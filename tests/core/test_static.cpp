@@ -11,10 +11,12 @@
 #include <cstdio>
 #include <map>
 #include <string>
+#include <tuple>
 
 #include "core/error.h"
 #include "core/scenes/scene_biaxial.h"
 #include "core/scenes/scene_brazilian.h"
+#include "core/scenes/scene_ucs.h"
 
 using namespace demcal;
 
@@ -40,6 +42,9 @@ const BiaxialResult& biaxial(const std::string& variant) {
         d.confining_pa = {1e6, 20e6};
         d.specimen.model.bond.pb_fa = variant == "shear pb_fa 10" ? 10.0 : 50.0;
     }
+    // Table 3.1's tension-governed bonds (pb_coh / pb_ten = 2.1, pb_fa 30) over the shear
+    // variants' confinements.
+    if (variant == "tension") d.confining_pa = {1e6, 20e6};
     // Unbonded (granular): the contact friction alone holds the assembly together.
     if (variant.starts_with("granular")) {
         d.specimen.model.kind = ContactModelKind::linear;
@@ -78,7 +83,11 @@ double r_squared(const std::vector<double>& x, const std::vector<double>& y, std
     return sxy * sxy / (sxx * syy);
 }
 
-BrazilianResult brazilian(double pb_ten, std::vector<std::uint64_t> seeds = {}, double rate = 1.0) {
+// Brazilian runs shared between tests, by (pb_ten, seeds, rate).
+const BrazilianResult& brazilian(double pb_ten, std::vector<std::uint64_t> seeds = {}, double rate = 1.0) {
+    static std::map<std::tuple<double, std::vector<std::uint64_t>, double>, BrazilianResult> runs;
+    const auto key = std::make_tuple(pb_ten, seeds, rate);
+    if (auto it = runs.find(key); it != runs.end()) return it->second;
     BrazilianDef d = brazilian_preset(Fidelity::fast);
     d.strain_rate = rate;
     d.specimen.model.bond.pb_ten = pb_ten;
@@ -93,7 +102,7 @@ BrazilianResult brazilian(double pb_ten, std::vector<std::uint64_t> seeds = {}, 
                 r.cracks.broken_tension, r.cracks.broken_shear,
                 r.cracks_at_peak.broken_tension + r.cracks_at_peak.broken_shear, r.quasi_static_ratio,
                 static_cast<unsigned long long>(r.steps), r.stop_reason.c_str());
-    return r;
+    return runs.emplace(key, r).first->second;
 }
 
 }  // namespace
@@ -151,7 +160,7 @@ TEST(BiaxialSlow, UnbreakableFrictionlessSpecimenIsElastic) {
 
 // On Table 3.1's bonds (tension-governed: pb_coh / pb_ten = 2.1, every UCS crack tensile) the peak
 // envelope barely depends on fric or pb_fa; measured on the fast specimen at 1 and 10 MPa, fric 0.8
-// gave phi 26.0 deg and pb_fa 50 gave 29.6 deg against 31.6 deg, inside the two-point envelope's
+// gave phi 26.0 deg and pb_fa 50 gave 29.6 deg against 31.6 deg (previous engine; now 36.1 deg), inside the two-point envelope's
 // noise (a 2 % change of one peak moves phi by ~3 deg). So each parameter is tested where it
 // governs the peak: pb_fa on shear-governed bonds, fric on an unbonded assembly.
 TEST(BiaxialSlow, FrictionAngleRisesWithPbFaWhereBondsFailInShear) {
@@ -159,16 +168,35 @@ TEST(BiaxialSlow, FrictionAngleRisesWithPbFaWhereBondsFailInShear) {
     const BiaxialResult& hi = biaxial("shear pb_fa 50");
     ASSERT_TRUE(lo.fit && hi.fit);
     // Noise floor of a two-point envelope over 1-20 MPa: a 2 % change of the 20 MPa peak
-    // (~1.9 MPa) moves N_phi by 0.1 and phi by ~0.7 deg; measured: 31.6 -> 34.1 deg.
+    // (~1.9 MPa) moves N_phi by 0.1 and phi by ~0.7 deg; measured: 20.0 -> 28.6 deg (31.6 -> 34.1
+    // with the previous engine).
     EXPECT_GT(hi.fit->friction_angle_deg, lo.fit->friction_angle_deg + 1.0);
     EXPECT_GT(hi.tests[1].cracks_at_peak.broken_shear, 0u);  // shear failure is what pb_fa acts on
+}
+
+// Issue 11, Table 3.2: on Table 3.1's bonds phi came out ~36 deg and pb_fa barely moves it, since
+// the bonds fail in tension. Why the cohesion / tension ratio moves it instead: a bond fails in
+// shear when tau >= c - sigma tan(pb_fa), in tension when sigma >= pb_ten. With c >> pb_ten
+// (ratio 2.1) tension governs; confinement closes the lateral tensile cracks that make the peak,
+// so sigma_1 rises steeply with sigma_3 (high phi). Lowering c towards pb_ten brings shear
+// failure in, whose strength rises with compression only by tan(pb_fa): phi falls towards what
+// pb_fa sets. So phi is moved by the ratio (and then by pb_fa), and the ratio's direction is
+// tested here: Table 3.1's ratio 2.1 at pb_fa 30 against ratio 0.29 at the larger pb_fa 50,
+// both over 1-20 MPa (envelope noise ~0.7 deg, see above).
+TEST(BiaxialSlow, FrictionAngleFallsWithTheCohesionToTensionRatio) {
+    const BiaxialResult& tension = biaxial("tension");
+    const BiaxialResult& shear = biaxial("shear pb_fa 50");
+    ASSERT_TRUE(tension.fit && shear.fit);
+    EXPECT_GT(tension.fit->friction_angle_deg, shear.fit->friction_angle_deg + 1.0);
+    const BondCounts& t = tension.tests[1].cracks_at_peak;
+    EXPECT_GT(t.broken_tension, t.broken_shear);  // tension governs Table 3.1's bonds
 }
 
 TEST(BiaxialSlow, FrictionAngleRisesWithFricInAnUnbondedAssembly) {
     const BiaxialResult& lo = biaxial("granular fric 0.2");
     const BiaxialResult& hi = biaxial("granular fric 0.8");
     ASSERT_TRUE(lo.fit && hi.fit);
-    // Measured: 22.0 -> 31.6 deg, far above the envelope's noise (~1 deg, see above).
+    // Measured: 17.0 -> 33.3 deg (22.0 -> 31.6 with the previous engine), far above the envelope's noise (~1 deg, see above).
     EXPECT_GT(hi.fit->friction_angle_deg, lo.fit->friction_angle_deg + 3.0);
     EXPECT_LT(std::abs(lo.fit->cohesion_pa), 0.5e6);  // no bonds: (almost) no cohesion
 }
@@ -189,8 +217,8 @@ TEST(BrazilianSlow, TensileStrengthIsProportionalToPbTen) {
     // with strength / stiffness. What does not scale is the inertia (the platens keep their speed,
     // so the weaker disk fails twice as fast; at 1 1/s the ratio came out 2.16) and the packing's
     // locked-in stress (0.1 MPa, ~1 % of sigma_t here): hence a quarter of the rate.
-    const BrazilianResult a = brazilian(35e6, {}, 0.25);
-    const BrazilianResult b = brazilian(70e6, {}, 0.25);
+    const BrazilianResult& a = brazilian(35e6, {}, 0.25);
+    const BrazilianResult& b = brazilian(70e6, {}, 0.25);
     ASSERT_GT(a.tensile_strength_pa, 0.0);
     EXPECT_EQ(a.stop_reason, "post_peak");
     EXPECT_EQ(a.cracks.broken_shear, 0u);  // tension governs, as designed
@@ -204,13 +232,37 @@ TEST(BrazilianSlow, TensileStrengthIsProportionalToPbTen) {
 }
 
 TEST(BrazilianSlow, SeedSpreadIsTheMeanOfTheSeeds) {
-    const BrazilianResult both = brazilian(20e6, {1, 2});
-    const BrazilianResult two = brazilian(20e6, {2});
-    const BrazilianResult one = brazilian(20e6, {1});
+    const BrazilianResult& both = brazilian(20e6, {1, 2});
+    const BrazilianResult& two = brazilian(20e6, {2});
     ASSERT_TRUE(both.spread.has_value());
     EXPECT_EQ(both.spread->n, 2u);
-    EXPECT_DOUBLE_EQ(both.tensile_strength_pa, one.tensile_strength_pa);  // the first seed's full result
-    EXPECT_NEAR(both.spread->mean, 0.5 * (one.tensile_strength_pa + two.tensile_strength_pa), 1e-9 * one.tensile_strength_pa);
-    EXPECT_NEAR(both.spread->sd, std::abs(one.tensile_strength_pa - two.tensile_strength_pa) / std::sqrt(2.0),
-                1e-9 * one.tensile_strength_pa);
+    // The full result is the first seed's: with it and seed 2's alone the spread is exact (were it
+    // seed 2's, the mean would differ unless the seeds agree, which they do not).
+    ASSERT_NE(both.tensile_strength_pa, two.tensile_strength_pa);
+    EXPECT_NEAR(both.spread->mean, 0.5 * (both.tensile_strength_pa + two.tensile_strength_pa), 1e-9 * two.tensile_strength_pa);
+    EXPECT_NEAR(both.spread->sd, std::abs(both.tensile_strength_pa - two.tensile_strength_pa) / std::sqrt(2.0),
+                1e-9 * two.tensile_strength_pa);
+}
+
+// The loading steps the job-size estimates count come from estimate_loading_timestep
+// (platen_rig.h): within 5 % of the world's own step -- the measured spread over the three rigs
+// was -1 % to +3 % -- where the hand formula it replaced was 57 % long.
+TEST(StaticTimestepSlow, EstimateAgreesWithTheWorldsStep) {
+    auto check = [](const char* what, const SpecimenDef& s, double actual) {
+        const double est = estimate_loading_timestep(s, 1.0, 0.8);
+        std::printf("[ report ] timestep %s: estimate %.4g s, world %.4g s (%+.1f %%)\n", what, est, actual,
+                    100.0 * (est / actual - 1.0));
+        EXPECT_NEAR(est, actual, 0.05 * actual) << what;
+    };
+    // The UCS rig: the fast packing with its platens (the loading world before the first step).
+    const UcsDef u = ucs_preset(Fidelity::fast);
+    RigSpecimen rig = load_specimen(u.specimen, RigSettings{}, RunContext{}, 0.0, 1.0);
+    add_platens(rig.world, extent_of(rig.world.bodies()), u.platen_emod);
+    rig.world.refresh();
+    check("ucs", u.specimen, rig.world.timestep());
+    check("biaxial", fast_biaxial().specimen, biaxial("base").timestep_s);
+    check("brazilian", brazilian_preset(Fidelity::fast).specimen, brazilian(20e6, {1, 2}).timestep_s);
+    // The mass scale: the step grows as its square root.
+    EXPECT_NEAR(estimate_loading_timestep(u.specimen, 4.0, 0.8), 2.0 * estimate_loading_timestep(u.specimen, 1.0, 0.8),
+                1e-12);
 }
