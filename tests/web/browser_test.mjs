@@ -126,7 +126,8 @@ if (args.live) {
   const liveId = (await sub.json()).jobID;
   const { page } = await open("sweep-live", `/jobs/${liveId}/view`);
   const seen = [];
-  const deadline = Date.now() + 120000;
+  // A hang guard, not a speed check: a loaded 2-core machine takes minutes for the little sweep.
+  const deadline = Date.now() + 600000;
   for (;;) {
     const s = await page.evaluate(() => ({
       status: document.body.dataset.status,
@@ -135,6 +136,10 @@ if (args.live) {
     if (seen.length === 0 || seen.at(-1).points !== s.points || seen.at(-1).status !== s.status) seen.push(s);
     if (s.status === "successful" || Date.now() > deadline) break;
     await page.waitForTimeout(300);
+  }
+  if (seen.at(-1).status !== "successful") {
+    check(false, `live sweep: finished within the hang guard (${JSON.stringify(seen)})`);
+    throw new Error("live sweep did not finish");
   }
   const final = await apiJson(`/jobs/${liveId}/results`);
   const want = expected("sweep", final)["eta-beta"].points;

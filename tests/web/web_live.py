@@ -292,7 +292,7 @@ def main():
         r = subprocess.run(["node", os.path.join(npm_dir, "browser_test.mjs"), "--url", BASE, "--token", TOKEN,
                             "--out", os.path.join(BUILD, "tests", "web", "screens"),
                             "--jobs", ",".join(f"{jobs[p]}={p}" for p in order), "--live", json.dumps(live)],
-                           capture_output=True, text=True, timeout=300, env=env)
+                           capture_output=True, text=True, timeout=800, env=env)
         print(r.stdout, r.stderr, flush=True)
         check(r.returncode == 0, "browser test")
     finally:
