@@ -490,10 +490,108 @@ void World::detect() {
     if (2.0 * d >= margin_ || d + wall_disp_since_build_ >= margin_) rebuild();
 }
 
+namespace {
+
+// Geometry and kinematics of one ball-ball contact over the step: the first of the force
+// stage's two passes over a block of contacts (World::contact_forces).
+struct PairGeometry {
+    double dx, dy;    // [m] x_j - x_i (minimum image)
+    double gap;       // [m] surface gap (negative = overlap)
+    Vec2 n;           // unit normal from i to j
+    Vec2 r1;          // [m] x_c - x_i
+    ContactKinematics kin;
+};
+
+inline void pair_geometry(const Bodies& b, std::uint32_t i, std::uint32_t j, bool periodic, double period,
+                          double dt, bool at_rest, PairGeometry& g) {
+    double dx = b.x[j] - b.x[i];
+    if (periodic) dx -= period * std::round(dx / period);
+    const double dy = b.y[j] - b.y[i];
+    const double dist = std::sqrt(dx * dx + dy * dy);
+    const double gap = dist - b.radius[i] - b.radius[j];
+    g.dx = dx;
+    g.dy = dy;
+    g.gap = gap;
+    const Vec2 n = dist > 0.0 ? Vec2{dx / dist, dy / dist} : Vec2{1.0, 0.0};
+    const Vec2 t = n.perp();
+    const Vec2 r1 = n * (b.radius[i] + 0.5 * gap);  // x_c - x_i
+    const Vec2 r2 = r1 - Vec2{dx, dy};              // x_c - x_j
+    g.n = n;
+    g.r1 = r1;
+    g.kin = ContactKinematics{};
+    g.kin.gap = gap;
+    g.kin.dt = dt;
+    if (at_rest) return;
+    const Vec2 v1{b.vx[i] - b.omega[i] * r1.y, b.vy[i] + b.omega[i] * r1.x};
+    const Vec2 v2{b.vx[j] - b.omega[j] * r2.y, b.vy[j] + b.omega[j] * r2.x};
+    const Vec2 vrel = v2 - v1;
+    // Exact change of the centre distance over the step: the centres moved by dt v, so
+    // |d_old|^2 = |d|^2 - 2 dt d.dv + dt^2 |dv|^2; written without cancellation.
+    const double ddx = dt * (b.vx[j] - b.vx[i]), ddy = dt * (b.vy[j] - b.vy[i]);
+    const double ox = dx - ddx, oy = dy - ddy;
+    const double dist_old = std::sqrt(ox * ox + oy * oy);
+    g.kin.d_dn = (ddx * ddx + ddy * ddy - 2.0 * (dx * ddx + dy * ddy)) / (dist_old + dist);
+    g.kin.d_ds = vrel.dot(t) * dt;
+    g.kin.d_theta = (b.omega[j] - b.omega[i]) * dt;
+}
+
+// The kernel on contact h (and its bond record, if bonded) with geometry g: loads the kernel's
+// views, runs it, writes the state back. Returns the resultant; fn_old is the linear normal
+// force before the update, was_touching the linear part's state before it.
+inline ContactResultant advance_contact(ContactHot& h, BondRecord* bonds, ContactCold& cold,
+                                        const ModelConstants& model, const ContactKinematics& kin) {
+    HotConfig cfg{h.kn, h.ks, h.cn, h.cs, model.fric, model.dp_mode, model.lin_mode};
+    HotState st{h.fn, h.fs, h.fdn, h.fds, h.e_dashpot, h.e_slip, h.bond_state, h.slipping, h.touching};
+    BondRecord* bond = h.bond_state == BondState::bonded ? &bonds[h.bond] : nullptr;
+    if (bond) {
+        cfg.pb_kn_area = bond->kn_area;
+        cfg.pb_ks_area = bond->ks_area;
+        cfg.pb_kn_inertia = bond->kn_inertia;
+        cfg.pb_radius = bond->radius;
+        cfg.pb_area = 2.0 * bond->radius;
+        cfg.pb_inertia = bond->inertia;
+        cfg.pb_ten = bond->ten;
+        cfg.pb_coh = bond->coh;
+        cfg.pb_tan_fa = model.pb_tan_fa;
+        cfg.pb_mcf = model.pb_mcf;
+        st.pb_fn = bond->fn;
+        st.pb_fs = bond->fs;
+        st.pb_m = bond->m;
+    }
+    const ContactResultant r = kernel::update_contact(cfg, st, kin);
+    h.fn = st.fn;
+    h.fs = st.fs;
+    h.fdn = st.fdn;
+    h.fds = st.fds;
+    h.e_dashpot = st.e_dashpot;
+    h.e_slip = st.e_slip;
+    h.bond_state = st.bond;
+    h.slipping = st.slipping;
+    h.touching = st.touching;
+    if (bond) {
+        bond->fn = st.pb_fn;
+        bond->fs = st.pb_fs;
+        bond->m = st.pb_m;
+        if (r.broke) cold.e_break += st.e_break;  // st.e_break started at 0: exact
+    }
+    return r;
+}
+
+// Contacts per block of the force stage: the geometry of a block (80 B each) stays in L1
+// between the two passes.
+constexpr std::size_t force_block = 128;
+
+}  // namespace
+
 void World::contact_forces(int threads) {
-    Bodies& b = bodies_;
+    // Two passes per block of contacts, then the gather. Splitting the geometry (two square
+    // roots, three divisions, the contact point's velocities) from the force law shortens the
+    // loop bodies, so the core overlaps more independent contacts; the arithmetic of each
+    // contact is the one of a single pass, in the same order, so the result is bit-identical.
+    const Bodies& b = bodies_;
     const double dt = dt_;
     const std::size_t nc = contacts_.size();
+    const std::size_t n_blocks = (nc + force_block - 1) / force_block;
     int broke = 0;
     const std::uint64_t* keys = contacts_.key.data();
     ContactHot* hots = contacts_.hot.data();
@@ -502,117 +600,83 @@ void World::contact_forces(int threads) {
     const ModelConstants model = contacts_.model;
     const bool periodic = settings_.periodic_x.has_value();
     const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
-    const std::size_t nb = b.size();
-    const std::uint32_t* off = gather_offset_.data();
-    const std::uint32_t* g = gather_.data();
     std::size_t n_switched = 0;
     (void)threads;
     // One parallel region for both loops: on small models (the UCS specimen) the threads' start
     // and join, not the work, was a quarter of the step. The barrier between the loops stays.
 #pragma omp parallel num_threads(threads) if (nc >= parallel_min)
     {
+    PairGeometry geo[force_block];
 #pragma omp for schedule(static) reduction(+ : broke)
-    for (std::size_t c = 0; c < nc; ++c) {
-        const std::uint32_t i = key_first(keys[c]), j = key_second(keys[c]);
-        double dx = b.x[j] - b.x[i];
-        if (periodic) dx -= period * std::round(dx / period);
-        const double dy = b.y[j] - b.y[i];
-        const double dist = std::sqrt(dx * dx + dy * dy);
-        const double gap = dist - b.radius[i] - b.radius[j];
-        ContactHot& h = hots[c];
-        if (gap > 0.0 && h.bond_state != BondState::bonded && !h.touching) {
-            h.fn = h.fs = h.fdn = h.fds = 0.0;
-            h.slipping = false;
-            out_fx_[c] = out_fy_[c] = out_t1_[c] = out_t2_[c] = 0.0;
-            continue;
-        }
-        const Vec2 n = dist > 0.0 ? Vec2{dx / dist, dy / dist} : Vec2{1.0, 0.0};
-        const Vec2 t = n.perp();
-        const Vec2 r1 = n * (b.radius[i] + 0.5 * gap);  // x_c - x_i
-        const Vec2 r2 = r1 - Vec2{dx, dy};              // x_c - x_j
-        const Vec2 v1{b.vx[i] - b.omega[i] * r1.y, b.vy[i] + b.omega[i] * r1.x};
-        const Vec2 v2{b.vx[j] - b.omega[j] * r2.y, b.vy[j] + b.omega[j] * r2.x};
-        const Vec2 vrel = v2 - v1;
-        ContactKinematics kin;
-        kin.gap = gap;
-        if (!at_rest_) {
-            // Exact change of the centre distance over the step: the centres moved by dt v, so
-            // |d_old|^2 = |d|^2 - 2 dt d.dv + dt^2 |dv|^2; written without cancellation.
-            const double ddx = dt * (b.vx[j] - b.vx[i]), ddy = dt * (b.vy[j] - b.vy[i]);
-            const double ox = dx - ddx, oy = dy - ddy;
-            const double dist_old = std::sqrt(ox * ox + oy * oy);
-            kin.d_dn = (ddx * ddx + ddy * ddy - 2.0 * (dx * ddx + dy * ddy)) / (dist_old + dist);
-            kin.d_ds = vrel.dot(t) * dt;
-            kin.d_theta = (b.omega[j] - b.omega[i]) * dt;
-        }
-        kin.dt = dt;
-        // The kernel's views of this contact: the hot record, the world's model constants and,
-        // for a bonded contact, its bond record; written back below.
-        HotConfig cfg{h.kn, h.ks, h.cn, h.cs, model.fric, model.dp_mode, model.lin_mode};
-        HotState st{h.fn, h.fs, h.fdn, h.fds, h.e_dashpot, h.e_slip, h.bond_state, h.slipping, h.touching};
-        BondRecord* bond = h.bond_state == BondState::bonded ? &bonds[h.bond] : nullptr;
-        if (bond) {
-            cfg.pb_kn_area = bond->kn_area;
-            cfg.pb_ks_area = bond->ks_area;
-            cfg.pb_kn_inertia = bond->kn_inertia;
-            cfg.pb_radius = bond->radius;
-            cfg.pb_area = 2.0 * bond->radius;
-            cfg.pb_inertia = bond->inertia;
-            cfg.pb_ten = bond->ten;
-            cfg.pb_coh = bond->coh;
-            cfg.pb_tan_fa = model.pb_tan_fa;
-            cfg.pb_mcf = model.pb_mcf;
-            st.pb_fn = bond->fn;
-            st.pb_fs = bond->fs;
-            st.pb_m = bond->m;
-        }
-        const bool was_touching = st.touching;
-        const double fn_old = st.fn;
-        const ContactResultant r = kernel::update_contact(cfg, st, kin);
-        h.fn = st.fn;
-        h.fs = st.fs;
-        h.fdn = st.fdn;
-        h.fds = st.fds;
-        h.e_dashpot = st.e_dashpot;
-        h.e_slip = st.e_slip;
-        h.bond_state = st.bond;
-        h.slipping = st.slipping;
-        h.touching = st.touching;
-        if (bond) {
-            bond->fn = st.pb_fn;
-            bond->fs = st.pb_fs;
-            bond->m = st.pb_m;
-            if (r.broke) colds[c].e_break += st.e_break;  // st.e_break started at 0: exact
-        }
-        const bool switched = st.touching != was_touching;
-        if ((switched || h.carried != 0.0f) && !at_rest_ && h.kn > 0.0) {
-            // The linear spring switched within this step: record its energy defect (stored
-            // change minus work, which the trapezoid leaves when the stiffness jumps inside the
-            // step), plus any defect carried from an earlier step, for switch_corrections().
-            double defect = h.carried;
-            h.carried = 0.0f;
-            if (switched)
-                defect += 0.5 * (st.fn * st.fn - fn_old * fn_old) / h.kn - 0.5 * (fn_old + st.fn) * kin.d_dn;
-            const double d_central = -dt * ((b.vx[j] - b.vx[i]) * n.x + (b.vy[j] - b.vy[i]) * n.y);
-            std::size_t slot;
-#pragma omp atomic capture
-            slot = n_switched++;
-            const Switched sw{static_cast<std::uint32_t>(c), defect, d_central, 0.0};
-            if (slot < switched_.size()) {
-                switched_[slot] = sw;
-            } else {
-#pragma omp critical(demcal_switched_overflow)
-                switched_overflow_.push_back(sw);
+    for (std::size_t blk = 0; blk < n_blocks; ++blk) {
+        const std::size_t c0 = blk * force_block, c1 = std::min(nc, c0 + force_block);
+        for (std::size_t c = c0; c < c1; ++c)
+            pair_geometry(b, key_first(keys[c]), key_second(keys[c]), periodic, period, dt, at_rest_, geo[c - c0]);
+        for (std::size_t c = c0; c < c1; ++c) {
+            const PairGeometry& g = geo[c - c0];
+            ContactHot& h = hots[c];
+            if (g.gap > 0.0 && h.bond_state != BondState::bonded && !h.touching) {
+                h.fn = h.fs = h.fdn = h.fds = 0.0;
+                h.slipping = false;
+                out_fx_[c] = out_fy_[c] = out_t1_[c] = out_t2_[c] = 0.0;
+                continue;
             }
+            const bool was_touching = h.touching;
+            const double fn_old = h.fn;
+            const ContactResultant r = advance_contact(h, bonds, colds[c], model, g.kin);
+            const bool switched = h.touching != was_touching;
+            if ((switched || h.carried != 0.0f) && !at_rest_ && h.kn > 0.0) {
+                // The linear spring switched within this step: record its energy defect (stored
+                // change minus work, which the trapezoid leaves when the stiffness jumps inside
+                // the step), plus any defect carried from an earlier step, for switch_corrections().
+                double defect = h.carried;
+                h.carried = 0.0f;
+                if (switched)
+                    defect += 0.5 * (h.fn * h.fn - fn_old * fn_old) / h.kn - 0.5 * (fn_old + h.fn) * g.kin.d_dn;
+                const std::uint32_t i = key_first(keys[c]), j = key_second(keys[c]);
+                const double d_central = -dt * ((b.vx[j] - b.vx[i]) * g.n.x + (b.vy[j] - b.vy[i]) * g.n.y);
+                std::size_t slot;
+#pragma omp atomic capture
+                slot = n_switched++;
+                const Switched sw{static_cast<std::uint32_t>(c), defect, d_central, 0.0};
+                if (slot < switched_.size()) {
+                    switched_[slot] = sw;
+                } else {
+#pragma omp critical(demcal_switched_overflow)
+                    switched_overflow_.push_back(sw);
+                }
+            }
+            const Vec2 t = g.n.perp();
+            const Vec2 r2 = g.r1 - Vec2{g.dx, g.dy};  // x_c - x_j
+            const Vec2 f2 = g.n * r.fn + t * r.fs;
+            out_fx_[c] = f2.x;
+            out_fy_[c] = f2.y;
+            out_t2_[c] = r2.cross(f2) + r.moment;
+            out_t1_[c] = -g.r1.cross(f2) - r.moment;
+            if (r.broke) ++broke;
         }
-        const Vec2 f2 = n * r.fn + t * r.fs;
-        out_fx_[c] = f2.x;
-        out_fy_[c] = f2.y;
-        out_t2_[c] = r2.cross(f2) + r.moment;
-        out_t1_[c] = -r1.cross(f2) - r.moment;
-        if (r.broke) ++broke;
     }
+    gather_forces();
+    }  // omp parallel
+    if (broke > 0) bonds_broke_ = true;
+    n_switched_ = n_switched;
+    if (!switched_overflow_.empty()) {
+        // More contacts switched than ever before: the buffer grows to this step's count (the
+        // order is restored by switch_corrections' sort by contact).
+        const std::size_t had = switched_.size();
+        switched_.resize(n_switched);
+        std::copy(switched_overflow_.begin(), switched_overflow_.end(), switched_.begin() + static_cast<long>(had));
+        switched_overflow_.clear();
+    }
+}
 
+void World::gather_forces() {
+    // Called inside the force stage's parallel region: each body sums its contacts' slots in the
+    // fixed order of the CSR table, so the sums do not depend on the thread count.
+    Bodies& b = bodies_;
+    const std::size_t nb = b.size();
+    const std::uint32_t* off = gather_offset_.data();
+    const std::uint32_t* g = gather_.data();
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < nb; ++i) {
         double fx = 0.0, fy = 0.0, tq = 0.0;
@@ -631,17 +695,6 @@ void World::contact_forces(int threads) {
         b.fx[i] = fx;
         b.fy[i] = fy;
         b.torque[i] = tq;
-    }
-    }  // omp parallel
-    if (broke > 0) bonds_broke_ = true;
-    n_switched_ = n_switched;
-    if (!switched_overflow_.empty()) {
-        // More contacts switched than ever before: the buffer grows to this step's count (the
-        // order is restored by switch_corrections' sort by contact).
-        const std::size_t had = switched_.size();
-        switched_.resize(n_switched);
-        std::copy(switched_overflow_.begin(), switched_overflow_.end(), switched_.begin() + static_cast<long>(had));
-        switched_overflow_.clear();
     }
 }
 

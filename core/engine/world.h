@@ -175,6 +175,7 @@ private:
     void integrate(int threads);
     void detect();
     void contact_forces(int threads);
+    void gather_forces();  // part of contact_forces, inside its parallel region
     void boundary_forces();
     void switch_corrections();
     void constraint_work();
