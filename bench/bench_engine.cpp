@@ -13,6 +13,8 @@
 // Then the "busy machine" case: scene (a) at 10 k and 100 k disks on 1 and 2 threads while a
 // spinning thread keeps one core busy (issue 12, item 3).
 // Each case runs in a forked child so that its peak RSS is its own.
+// "CPU ns" is the process CPU time per particle-step (all threads): on a shared machine it moves
+// far less with the other load than the wall-clock rate does.
 //
 // (c) runs at 10 k and 100 k, the old lattice at 100 k only.
 // Usage: bench_engine [max_disks (default 1000000)] [work per case, particle-steps (default 1e8)]
@@ -152,6 +154,10 @@ World build(Scene s, std::size_t n) {
 
 struct Figures {
     double build_s = 0.0, run_s = 0.0;
+    // [ns] process CPU time per particle-step (all threads; not measured with the busy core,
+    // whose spinning thread is in this process). On a shared machine the wall-clock rate
+    // measures the other load as much as the engine; the CPU time much less so.
+    double cpu_ns_per_particle_step = 0.0;
     double steps = 0.0, particle_steps_per_s = 0.0, contact_updates_per_s = 0.0,
            bond_updates_per_s = 0.0, bytes_per_disk = 0.0, peak_rss_mib = 0.0, rebuilds = 0.0;
 };
@@ -160,6 +166,12 @@ double peak_rss_mib() {
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
     return static_cast<double>(ru.ru_maxrss) / 1024.0;
+}
+
+double process_cpu_s() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -184,13 +196,16 @@ Figures measure(Scene scene, std::size_t n, int threads, double work, bool busy_
         });
     const std::uint64_t rebuilds0 = w.rebuild_count();
     t0 = std::chrono::steady_clock::now();
+    const double cpu0 = process_cpu_s();
     w.run(steps, ctx);
     f.run_s = seconds_since(t0);
+    const double cpu_s = process_cpu_s() - cpu0;
     stop = true;
     if (hog.joinable()) hog.join();
     const double ns = static_cast<double>(steps);
     f.steps = ns;
     f.particle_steps_per_s = static_cast<double>(n) * ns / f.run_s;
+    if (!busy_core) f.cpu_ns_per_particle_step = 1e9 * cpu_s / (static_cast<double>(n) * ns);
     f.contact_updates_per_s = static_cast<double>(w.contacts().size()) * ns / f.run_s;
     f.bond_updates_per_s = static_cast<double>(w.bond_counts().intact) * ns / f.run_s;
     f.bytes_per_disk = static_cast<double>(w.memory_bytes()) / static_cast<double>(n);
@@ -229,24 +244,25 @@ struct Row {
 };
 
 void print(const Row& r) {
-    std::printf("%-26s %8zu %3d %4s %7.0f %10.3e %10.3e %10.3e %8.0f %9.1f %5.0f %7.2f\n",
+    std::printf("%-26s %8zu %3d %4s %7.0f %10.3e %10.3e %10.3e %8.0f %9.1f %5.0f %7.2f %7.1f\n",
                 name(r.scene), r.n, r.threads, r.busy ? "busy" : "-", r.f.steps,
                 r.f.particle_steps_per_s, r.f.bond_updates_per_s, r.f.contact_updates_per_s,
-                r.f.bytes_per_disk, r.f.peak_rss_mib, r.f.rebuilds, r.f.build_s);
+                r.f.bytes_per_disk, r.f.peak_rss_mib, r.f.rebuilds, r.f.build_s,
+                r.f.cpu_ns_per_particle_step);
     std::fflush(stdout);
 }
 
 std::string json_row(const Row& r) {
-    char buf[640];
+    char buf[720];
     std::snprintf(
         buf, sizeof buf,
         "{\"scene\":\"%s\",\"disks\":%zu,\"threads\":%d,\"busy_core\":%s,\"steps\":%.0f,"
         "\"run_s\":%.4g,\"build_s\":%.4g,\"particle_steps_per_s\":%.4e,\"bond_updates_per_s\":%.4e,"
         "\"contact_updates_per_s\":%.4e,\"bytes_per_disk\":%.1f,\"peak_rss_mib\":%.1f,\"rebuilds\":"
-        "%.0f}",
+        "%.0f,\"cpu_ns_per_particle_step\":%.1f}",
         name(r.scene), r.n, r.threads, r.busy ? "true" : "false", r.f.steps, r.f.run_s, r.f.build_s,
         r.f.particle_steps_per_s, r.f.bond_updates_per_s, r.f.contact_updates_per_s,
-        r.f.bytes_per_disk, r.f.peak_rss_mib, r.f.rebuilds);
+        r.f.bytes_per_disk, r.f.peak_rss_mib, r.f.rebuilds, r.f.cpu_ns_per_particle_step);
     return buf;
 }
 
@@ -297,9 +313,9 @@ int main(int argc, char** argv) {
     const std::size_t max_disks = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 1000000;
     const double work = argc > 2 ? std::atof(argv[2]) : 1e8;
     const std::string only = argc > 3 ? argv[3] : "";
-    std::printf("%-26s %8s %3s %4s %7s %10s %10s %10s %8s %9s %5s %7s\n", "scene", "disks", "thr",
+    std::printf("%-26s %8s %3s %4s %7s %10s %10s %10s %8s %9s %5s %7s %7s\n", "scene", "disks", "thr",
                 "load", "steps", "p-steps/s", "bonds/s", "contacts/s", "B/disk", "RSS MiB", "rebld",
-                "build s");
+                "build s", "CPU ns");
     std::vector<Row> rows;
     for (Scene s : {Scene::bonded_lattice, Scene::relax_packing, Scene::loose_lattice}) {
         if (!only.empty() && only != name(s)) continue;

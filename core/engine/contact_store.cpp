@@ -121,8 +121,10 @@ void ContactStore::assign(const PairList& list) {
     clear();
     key = list.key;
     resize(list.size());
+    std::size_t n_bonds = 0;
+    for (const ContactState& st : list.state) n_bonds += st.bond != BondState::none ? 1 : 0;
+    bonds.reserve(n_bonds);
     for (std::size_t k = 0; k < list.size(); ++k) set(k, list.config[k], list.state[k]);
-    bonds.shrink_to_fit();
 }
 
 void ContactStore::repack_bonds() {

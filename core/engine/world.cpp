@@ -335,10 +335,20 @@ std::size_t World::install_bonds(double gap_max, std::uint64_t seed) {
     std::mt19937_64 rng(seed);
     const BondDef& bd = settings_.model.bond;
     std::size_t installed = 0;
-    for (std::size_t c = 0; c < contacts_.size(); ++c) {
+    auto qualifies = [&](std::size_t c) {
         const auto i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
         const double gap = separation(i, j).norm() - bodies_.radius[i] - bodies_.radius[j];
-        if (gap > gap_max || contacts_.bonded(c)) continue;
+        return gap <= gap_max && !contacts_.bonded(c);
+    };
+    // The new bond records, counted first: growing the array by doubling would hold up to
+    // twice the bonds' memory at the peak (1 M disks: ~0.1 GB).
+    std::size_t new_records = 0;
+    for (std::size_t c = 0; c < contacts_.size(); ++c)
+        if (contacts_.hot[c].bond == no_bond && qualifies(c)) ++new_records;
+    contacts_.bonds.reserve(contacts_.bonds.size() + new_records);
+    for (std::size_t c = 0; c < contacts_.size(); ++c) {
+        if (!qualifies(c)) continue;
+        const auto i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
         const double ten = std::max(0.0, bd.pb_ten + bd.pb_ten_sd * normal_deviate(rng));
         const double coh = std::max(0.0, bd.pb_coh + bd.pb_coh_sd * normal_deviate(rng));
         ContactConfig cfg = contacts_.config(c);
@@ -348,7 +358,6 @@ std::size_t World::install_bonds(double gap_max, std::uint64_t seed) {
         ++installed;
     }
     contacts_.repack_bonds();
-    contacts_.bonds.shrink_to_fit();  // grown by doubling above; set-up, not the step loop
     compute_timestep();
     return installed;
 }
