@@ -44,7 +44,7 @@ TEST(BondedPair, TensionForceIsLinearAndBreaksAtTensileStrength) {
     for (int k = 0; k < 4000 && stretch_at_break < 0.0; ++k) {
         w.step(ctx);
         const double stretch = w.bodies().x[1] - w.bodies().x[0] - 2.0 * r;
-        const ContactState& st = w.contacts().state(0);
+        const ContactState st = w.contacts().state(0);
         if (st.bond == BondState::bonded && k % 100 == 50) {
             // force = kbar_n Abar * stretch (tension: pb_fn negative)
             EXPECT_NEAR(-st.pb_fn, kbar_n() * area() * stretch, 1e-9 * kbar_n() * area() * s_break);
