@@ -634,27 +634,8 @@ void World::contact_forces(int threads) {
             const double fn_old = h.fn;
             const ContactResultant r = advance_contact(h, bonds, colds[c], model, g.kin);
             const bool switched = h.touching != was_touching;
-            if ((switched || h.carried != 0.0f) && !at_rest_ && h.kn > 0.0) {
-                // The linear spring switched within this step: record its energy defect (stored
-                // change minus work, which the trapezoid leaves when the stiffness jumps inside
-                // the step), plus any defect carried from an earlier step, for switch_corrections().
-                double defect = h.carried;
-                h.carried = 0.0f;
-                if (switched)
-                    defect += 0.5 * (h.fn * h.fn - fn_old * fn_old) / h.kn - 0.5 * (fn_old + h.fn) * g.kin.d_dn;
-                const std::uint32_t i = key_first(keys[c]), j = key_second(keys[c]);
-                const double d_central = -dt * ((b.vx[j] - b.vx[i]) * g.n.x + (b.vy[j] - b.vy[i]) * g.n.y);
-                std::size_t slot;
-#pragma omp atomic capture
-                slot = n_switched++;
-                const Switched sw{static_cast<std::uint32_t>(c), defect, d_central, 0.0};
-                if (slot < switched_.size()) {
-                    switched_[slot] = sw;
-                } else {
-#pragma omp critical(demcal_switched_overflow)
-                    switched_overflow_.push_back(sw);
-                }
-            }
+            if ((switched || h.carried != 0.0f) && !at_rest_ && h.kn > 0.0)
+                record_switch(c, h, switched, fn_old, g.n, g.kin.d_dn, n_switched);
             const Vec2 t = g.n.perp();
             const Vec2 r2 = g.r1 - Vec2{g.dx, g.dy};  // x_c - x_j
             const Vec2 f2 = g.n * r.fn + t * r.fs;
@@ -676,6 +657,29 @@ void World::contact_forces(int threads) {
         switched_.resize(n_switched);
         std::copy(switched_overflow_.begin(), switched_overflow_.end(), switched_.begin() + static_cast<long>(had));
         switched_overflow_.clear();
+    }
+}
+
+void World::record_switch(std::size_t c, ContactHot& h, bool switched, double fn_old, Vec2 n, double d_dn,
+                          std::size_t& n_switched) {
+    // The linear spring switched within this step: record its energy defect (stored change minus
+    // work, which the trapezoid leaves when the stiffness jumps inside the step), plus any defect
+    // carried from an earlier step, for switch_corrections(). Called from the parallel force loop.
+    const Bodies& b = bodies_;
+    double defect = h.carried;
+    h.carried = 0.0f;
+    if (switched) defect += 0.5 * (h.fn * h.fn - fn_old * fn_old) / h.kn - 0.5 * (fn_old + h.fn) * d_dn;
+    const std::uint32_t i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
+    const double d_central = -dt_ * ((b.vx[j] - b.vx[i]) * n.x + (b.vy[j] - b.vy[i]) * n.y);
+    std::size_t slot;
+#pragma omp atomic capture
+    slot = n_switched++;
+    const Switched sw{static_cast<std::uint32_t>(c), defect, d_central, 0.0};
+    if (slot < switched_.size()) {
+        switched_[slot] = sw;
+    } else {
+#pragma omp critical(demcal_switched_overflow)
+        switched_overflow_.push_back(sw);
     }
 }
 

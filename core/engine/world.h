@@ -176,6 +176,8 @@ private:
     void detect();
     void contact_forces(int threads);
     void gather_forces();  // part of contact_forces, inside its parallel region
+    void record_switch(std::size_t c, ContactHot& h, bool switched, double fn_old, Vec2 n, double d_dn,
+                       std::size_t& n_switched);  // ditto
     void boundary_forces();
     void switch_corrections();
     void constraint_work();
