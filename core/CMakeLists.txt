@@ -12,6 +12,7 @@ add_library(demcal_core STATIC
   engine/timestep_estimate.cpp
   # scenes/: one file per scene (plain functions over plain Def/Result structs)
   scenes/scene_custom.cpp
+  scenes/placement_grid.cpp
   scenes/specimen.cpp
   scenes/specimen_cache.cpp
   scenes/genesis_scene.cpp
@@ -34,6 +35,9 @@ add_library(demcal_core STATIC
 )
 demcal_layer_includes(demcal_core core)
 target_link_libraries(demcal_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE demcal_warnings)
+if(DEMCAL_SANITIZE)
+  target_compile_options(demcal_core PRIVATE -O1)
+endif()
 if(DEMCAL_OPENMP)
   target_link_libraries(demcal_core PUBLIC OpenMP::OpenMP_CXX)
   target_compile_definitions(demcal_core PUBLIC DEMCAL_HAVE_OPENMP=1)
