@@ -713,7 +713,10 @@ components:
             The scene's parameters (see GET /processes/{processID}). Every scene but custom also
             takes model_from: the id of a successful calibrate_static job (or its "parameters"
             object), whose static micro-parameters the scene then uses where the inputs do not
-            name them.
+            name them, and allow_unusual (boolean, default false): without it a modulus below
+            1e6 Pa, a strength below 1e4 Pa, emod and pb_emod more than 1e3 x apart or a confining
+            stress above 1e-3 x emod is a 422 naming the field and the likely unit; with it the job
+            runs and its result lists the findings in unusual_inputs and first in warnings.
           additionalProperties: true
         outputs:
           type: object

@@ -4,6 +4,7 @@
 add_library(demcal_core STATIC
   # engine/: bodies, contacts, the world's step, the neighbour grid, probes
   engine/contact_model.cpp
+  engine/plausibility.cpp
   engine/neighbor_grid.cpp
   engine/world.cpp
   engine/probes.cpp

@@ -186,6 +186,7 @@ nlohmann::json run_job(const Job& job, const RunContext& ctx) {
     nlohmann::json result = run_scene(job.scene, job.params, ctx);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     require_finite_result(result, job.scene);
+    add_unusual_warnings(job.scene, job.params, result);
     nlohmann::json prov = provenance(job.scene, resolved_params(job.scene, job.params), ctx.threads, wall);
     prov["started"] = started;
     prov["finished"] = utc_now();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/engine/plausibility.h"
 #include "core/error.h"
 #include "core/scenes/specimen_cache.h"
 #include "io/custom_json.h"
@@ -40,7 +41,58 @@ struct SceneEntry {
     double (*cost)(const json& params);                  // particles x steps
     json (*run)(const json& params, const RunContext&);  // leaf scenes
     Plan (*plan)(const json& params, const std::vector<json>& children);  // composites
+    UnusualInputs (*unusual)(const json& params);        // rock plausibility; null: not a rock test
 };
+
+// ---- plausibility: the core's checks over each scene's definition ---------------------------
+
+UnusualInputs specimen_unusual(const SpecimenDef& s) {
+    UnusualInputs u = unusual_model_inputs(s.model, "");
+    check_plausible_confinement(s.confining_stress, "/confining_stress", s.model, u);
+    return u;
+}
+UnusualInputs wave_unusual(const WaveDef& w) {
+    UnusualInputs u = unusual_model_inputs(w.model, "");
+    check_plausible_confinement(w.confining_stress, "/confining_stress", w.model, u);
+    return u;
+}
+UnusualInputs unusual_genesis(const json& p) { return specimen_unusual(genesis_def_from_json(p).specimen); }
+UnusualInputs unusual_ucs(const json& p) {
+    const UcsDef d = ucs_def_from_json(p);
+    UnusualInputs u = specimen_unusual(d.specimen);
+    check_plausible_modulus(d.platen_emod, "/platen_emod", u);
+    return u;
+}
+UnusualInputs unusual_biaxial(const json& p) {
+    const BiaxialDef d = biaxial_def_from_json(p);
+    UnusualInputs u = specimen_unusual(d.specimen);
+    check_plausible_modulus(d.platen_emod, "/platen_emod", u);
+    check_plausible_modulus(d.side_wall_emod, "/side_wall_emod", u);
+    for (std::size_t k = 0; k < d.confining_pa.size(); ++k)
+        check_plausible_confinement(d.confining_pa[k], "/confining_pa/" + std::to_string(k), d.specimen.model, u);
+    return u;
+}
+UnusualInputs unusual_brazilian(const json& p) {
+    const BrazilianDef d = brazilian_def_from_json(p);
+    UnusualInputs u = specimen_unusual(d.specimen);
+    check_plausible_modulus(d.platen_emod, "/platen_emod", u);
+    return u;
+}
+UnusualInputs unusual_calibrate_static(const json& p) {
+    const CalibrateStaticDef d = calibrate_static_def_from_json(p);
+    UnusualInputs u = specimen_unusual(d.ucs.specimen);
+    for (const StaticTarget& t : d.targets) {
+        const std::string field = std::string("/targets/") + to_string(t.property);
+        if (t.property == StaticProperty::youngs_pa) check_plausible_modulus(t.value, field, u);
+        if (t.property == StaticProperty::ucs_pa || t.property == StaticProperty::tensile_strength_pa)
+            check_plausible_strength(t.value, field, u);
+    }
+    return u;
+}
+UnusualInputs unusual_wave(const json& p) { return wave_unusual(wave_def_from_json(p)); }
+UnusualInputs unusual_sweep(const json& p) { return wave_unusual(sweep_def_from_json(p).wave); }
+UnusualInputs unusual_calibrate(const json& p) { return wave_unusual(calibrate_def_from_json(p).wave); }
+UnusualInputs unusual_wave_knobs(const json& p) { return wave_unusual(wave_knobs_def_from_json(p).wave); }
 
 json resolve_custom(const json& p) { return custom_def_to_json(custom_def_from_json(p)); }
 
@@ -97,20 +149,20 @@ const std::vector<SceneEntry>& table() {
           "Disks, walls, contact model, bonds, periodicity, duration and recording listed "
           "explicitly; the engine's verification scene.",
           false},
-         resolve_custom, describe_custom, cost_custom, run_custom_json, nullptr},
+         resolve_custom, describe_custom, cost_custom, run_custom_json, nullptr, nullptr},
         // -- genesis and ucs rows (io/genesis_json.h, io/ucs_json.h) --
         {{"genesis", "Bonded specimen genesis",
           "P&C 2004 genesis of a bonded disk specimen (uniform diameters, target porosity, isotropic "
           "stress by radius scaling, floater elimination, bonds, vessel removal): particle count, "
           "porosity, coordination, bonds, floaters, locked-in stress. Cached by parameters and seed.",
           false},
-         resolve_genesis, describe_genesis, cost_genesis, run_genesis_json, nullptr},
+         resolve_genesis, describe_genesis, cost_genesis, run_genesis_json, nullptr, unusual_genesis},
         {{"ucs", "Uniaxial compression test",
           "The paper's UCS test: frictionless 100 GPa platens at 0.05 1/s on a generated specimen; "
           "UCS, Young's modulus, Poisson's ratio, peak strain, cracks, the stress-strain-lateral curve "
           "and a quasi-static check.",
           false},
-         resolve_ucs, describe_ucs, cost_ucs, run_ucs_json, nullptr},
+         resolve_ucs, describe_ucs, cost_ucs, run_ucs_json, nullptr, unusual_ucs},
         // -- biaxial, brazilian and calibrate_static rows (io/static_json.h: the keys shared with
         //    ucs through its table, their own keys in the older reader style; described: the shared) --
         {{"biaxial", "Biaxial compression test",
@@ -118,42 +170,45 @@ const std::vector<SceneEntry>& table() {
           "UCS strain rate past the peak: peak deviator, E, nu and the curve per confinement; the "
           "Mohr-Coulomb cohesion and friction angle across them.",
           false},
-         resolve_biaxial, describe_biaxial, cost_biaxial, run_biaxial_json, nullptr},
+         resolve_biaxial, describe_biaxial, cost_biaxial, run_biaxial_json, nullptr, unusual_biaxial},
         {{"brazilian", "Brazilian (indirect tension) test",
           "A disk carved from a square packing (default D 50 mm) compressed between two platens: tensile "
           "strength 2 F_peak / (pi D t), the force curve and the crack count.",
           false},
-         resolve_brazilian, describe_brazilian, cost_brazilian, run_brazilian_json, nullptr},
+         resolve_brazilian, describe_brazilian, cost_brazilian, run_brazilian_json, nullptr,
+         unusual_brazilian},
         {{"calibrate_static", "Static micro-parameter calibration",
           "Finds emod (= pb_emod), kratio (= pb_kratio), pb_ten, pb_coh, pb_fa (or the chosen free set) whose UCS, "
           "E, nu, friction angle and tensile strength match targets: scaling laws first, then damped Newton "
           "steps on log-parameters with a Jacobian from the runs made; ucs, biaxial and brazilian children.",
           true},
-         resolve_calibrate_static, describe_ucs, cost_calibrate_static, nullptr, plan_calibrate_static},
+         resolve_calibrate_static, describe_ucs, cost_calibrate_static, nullptr, plan_calibrate_static,
+         unusual_calibrate_static},
         // -- wave, sweep and calibrate rows (io/wave_json.h) --
         {{"wave", "Elastic P-wave test",
           "A 1 - cos velocity pulse through a bonded model (chain, periodic strip or the paper's "
           "block) with a viscous far boundary: gauge histories, wave speed, energy attenuation "
           "(Eq. 3.5 and Eq. 2.12), the paper's and a Kelvin-Voigt theory, resolution diagnostics.",
           false},
-         resolve_wave, describe_wave, cost_wave, run_wave_json, nullptr},
+         resolve_wave, describe_wave, cost_wave, run_wave_json, nullptr, unusual_wave},
         {{"sweep", "dp_nratio sweep",
           "Runs the wave test over a list of dp_nratio values (the paper: 0, 0.01 ... 0.99) on one "
           "specimen: eta(beta_n), the paper's theory curves and their consistency.",
           true},
-         resolve_sweep, describe_sweep, cost_sweep, nullptr, plan_sweep},
+         resolve_sweep, describe_sweep, cost_sweep, nullptr, plan_sweep, unusual_sweep},
         {{"calibrate", "dp_nratio calibration",
           "Finds the dp_nratio whose simulated attenuation matches a target: beta_n = 0 for eta_0, "
           "first guesses from the paper's Eq. 3.6 inverse and a Kelvin-Voigt estimator, then a "
           "bracketing root finder on simulated eta.",
           true},
-         resolve_calibrate, describe_calibrate, cost_calibrate, nullptr, plan_calibrate},
+         resolve_calibrate, describe_calibrate, cost_calibrate, nullptr, plan_calibrate, unusual_calibrate},
         {{"wave_knobs", "Speed-for-accuracy knobs of the wave test",
           "Varies one knob at a time from a base wave run - density_scale, local_damping, particle size, "
           "the viscous boundary's mismatch, the pulse frequency - and runs each at a few dp_nratio values: "
           "eta_0, eta(beta_n), C_p, C_s and the gauge travel time per row (issue 17).",
           true},
-         resolve_wave_knobs, describe_wave_knobs, cost_wave_knobs, nullptr, plan_wave_knobs},
+         resolve_wave_knobs, describe_wave_knobs, cost_wave_knobs, nullptr, plan_wave_knobs,
+         unusual_wave_knobs},
     };
     return t;
 }
@@ -164,10 +219,24 @@ const SceneEntry& entry(std::string_view scene) {
     throw InputError("/scene", "unknown scene \"" + std::string(scene) + "\"");
 }
 
-// params with model_from applied (custom takes its model under "contact": no model_from).
+// params with model_from applied (custom takes its model under "contact": no model_from) and
+// allow_unusual taken out (the registry's business, not the scene's table).
 json prepared(std::string_view scene, const json& params) {
-    if (scene == "custom" || !params.is_object() || !params.contains("model_from")) return params;
-    return apply_model_from(params);
+    if (scene == "custom" || !params.is_object()) return params;
+    if (!params.contains("model_from") && !params.contains("allow_unusual")) return params;
+    json p = params.contains("model_from") ? apply_model_from(params) : params;
+    p.erase("allow_unusual");
+    return p;
+}
+
+const char* const allow_unusual_key = "allow_unusual";
+
+// A finding as a validation error: the pointer, the message and how to run it anyway.
+FieldErrors as_errors(const UnusualInputs& unusual) {
+    FieldErrors e;
+    for (const UnusualInput& u : unusual)
+        e.push_back({u.field, u.message + " (set \"allow_unusual\": true to run it anyway)"});
+    return e;
 }
 
 }  // namespace
@@ -212,7 +281,12 @@ const SceneInfo* find_scene(std::string_view id) {
 
 std::vector<FieldError> validate(std::string_view scene, const json& params) {
     try {
-        entry(scene).resolve(prepared(scene, params));
+        const SceneEntry& e = entry(scene);
+        if (e.unusual && params.is_object() && params.contains(allow_unusual_key) &&
+            !params[allow_unusual_key].is_boolean())
+            return {{"/allow_unusual", "must be true or false (got " + params[allow_unusual_key].dump() + ")"}};
+        e.resolve(prepared(scene, params));
+        if (!allows_unusual(scene, params)) return as_errors(unusual_inputs(scene, params));
     } catch (const InvalidInputs& e) {
         return e.errors();
     } catch (const InputError& e) {
@@ -221,7 +295,45 @@ std::vector<FieldError> validate(std::string_view scene, const json& params) {
     return {};
 }
 
-json describe_inputs(std::string_view scene) { return entry(scene).describe(); }
+bool allows_unusual(std::string_view scene, const json& params) {
+    if (!entry(scene).unusual) return false;
+    return params.is_object() && params.contains(allow_unusual_key) && params[allow_unusual_key].is_boolean() &&
+           params[allow_unusual_key].get<bool>();
+}
+
+UnusualInputs unusual_inputs(std::string_view scene, const json& params) {
+    const SceneEntry& e = entry(scene);
+    return e.unusual ? e.unusual(prepared(scene, params)) : UnusualInputs{};
+}
+
+void add_unusual_warnings(std::string_view scene, const json& params, json& result) {
+    if (!allows_unusual(scene, params) || !result.is_object()) return;
+    const UnusualInputs unusual = unusual_inputs(scene, params);
+    if (unusual.empty()) return;
+    json list = json::array(), warnings = json::array();
+    for (const UnusualInput& u : unusual) {
+        list.push_back({{"pointer", u.field}, {"message", u.message}});
+        warnings.push_back("UNUSUAL INPUT (run with allow_unusual): " + u.message);
+    }
+    if (result.contains("warnings") && result["warnings"].is_array())
+        for (const auto& w : result["warnings"]) warnings.push_back(w);
+    result["warnings"] = std::move(warnings);
+    result["unusual_inputs"] = std::move(list);
+}
+
+json describe_inputs(std::string_view scene) {
+    const SceneEntry& e = entry(scene);
+    json d = e.describe();
+    if (e.unusual)
+        d[allow_unusual_key] = {
+            {"title", allow_unusual_key},
+            {"description", "run although a modulus, strength or confining stress is implausible for rock (a likely "
+                            "unit mistake); the result then carries a warning per finding"},
+            {"schema", {{"type", "boolean"}, {"default", false}}},
+            {"minOccurs", 0},
+            {"maxOccurs", 1}};
+    return d;
+}
 
 namespace {
 
@@ -246,7 +358,11 @@ std::optional<std::string> specimen_cache_key(std::string_view scene, const json
     return std::nullopt;
 }
 
-json resolved_params(std::string_view scene, const json& params) { return entry(scene).resolve(prepared(scene, params)); }
+json resolved_params(std::string_view scene, const json& params) {
+    json r = entry(scene).resolve(prepared(scene, params));
+    if (allows_unusual(scene, params)) r[allow_unusual_key] = true;  // so the provenance reruns the job
+    return r;
+}
 
 double estimate_cost(std::string_view scene, const json& params) { return entry(scene).cost(prepared(scene, params)); }
 
@@ -259,7 +375,11 @@ json run_leaf(std::string_view scene, const json& params, const RunContext& ctx)
 Plan plan(std::string_view scene, const json& params, const std::vector<json>& children) {
     const SceneEntry& e = entry(scene);
     if (!e.plan) throw InputError("/scene", std::string(scene) + " is a leaf scene: use run_leaf()");
-    return e.plan(prepared(scene, params), children);
+    Plan p = e.plan(prepared(scene, params), children);
+    // The children run the same unusual model: they inherit the permission.
+    if (allows_unusual(scene, params))
+        for (json& child : p.next) child["params"][allow_unusual_key] = true;
+    return p;
 }
 
 json run_scene(std::string_view scene, const json& params, const RunContext& ctx) {
@@ -270,7 +390,7 @@ json run_scene(std::string_view scene, const json& params, const RunContext& ctx
     // owns these threads), results kept in plan order.
     std::vector<json> done;
     for (;;) {
-        Plan p = e.plan(prepared(scene, params), done);
+        Plan p = plan(scene, params, done);
         if (p.result) return *p.result;
         if (p.next.empty()) throw RunError(std::string(scene) + ": plan returned neither work nor a result");
         const std::size_t n = p.next.size();

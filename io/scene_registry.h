@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/engine/plausibility.h"
 #include "core/run_context.h"
 #include "io/param_table.h"
 
@@ -38,12 +39,23 @@ json apply_model_from(const json& params);
 // The keys model_from carries.
 const std::vector<std::string>& model_from_keys();
 
+// `allow_unusual`: every rock scene (all but custom) accepts "allow_unusual": true. Without it a
+// modulus, strength or confining stress implausible for rock (core/engine/plausibility.h: a
+// likely unit mistake) is a validation error naming the field; with it the job runs and its
+// result carries "unusual_inputs" [{pointer, message}] and a warning per finding. Composite
+// scenes pass it on to their children.
+bool allows_unusual(std::string_view scene, const json& params);
+// The findings for valid params (empty for custom). Throws InputError for invalid params.
+UnusualInputs unusual_inputs(std::string_view scene, const json& params);
+// With allow_unusual: puts the findings first in result["warnings"] and in result["unusual_inputs"].
+void add_unusual_warnings(std::string_view scene, const json& params, json& result);
+
 // All scene kinds, in a fixed order.
 const std::vector<SceneInfo>& scene_kinds();
 const SceneInfo* find_scene(std::string_view id);
 
-// Validates params for a scene (unknown keys, types, ranges: every error, not just the first).
-// Empty result = valid.
+// Validates params for a scene (unknown keys, types, ranges: every error, not just the first;
+// then, unless allow_unusual, the plausibility findings). Empty result = valid.
 std::vector<FieldError> validate(std::string_view scene, const json& params);
 
 // OGC input descriptions of the scene's parameters (type, unit, default, range or enum, a

@@ -102,6 +102,7 @@ void Scheduler::advance(const std::string& parent_id) {
         // reproduced from its result alone; its cost is spread over children on the pool, so
         // it states the children and the start instead of threads and one wall time.
         json result = *plan.result;
+        io::add_unusual_warnings(parent->process_id, params, result);
         json prov = io::provenance(parent->process_id, io::resolved_params(parent->process_id, params), 0, 0.0);
         prov.erase("threads");
         prov.erase("wall_time_s");

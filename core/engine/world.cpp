@@ -5,6 +5,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/engine/plausibility.h"
 #include "core/error.h"
 
 namespace demcal {
@@ -807,21 +808,24 @@ void World::measure(const RunContext& ctx) {
     for (std::size_t i = 0; i < b.size(); ++i) sum += b.x[i] + b.y[i] + b.vx[i] + b.vy[i] + b.omega[i];
     const EnergyLedger e = energy();
     std::ostringstream why;
+    const std::string where = (stage_ ? "in stage '" + std::string(stage_) + "'" : std::string("during the run")) +
+                              " at step " + std::to_string(steps_ - stage_start_) +
+                              (stage_ ? " of the stage (world step " + std::to_string(steps_) + ")" : std::string());
     if (!std::isfinite(sum) || !std::isfinite(e.balance())) {
-        why << "non-finite positions, velocities or energies at step " << steps_;
+        why << "non-finite positions, velocities or energies " << where;
     } else {
         // An unstable explicit step creates energy from nothing: the ledger stops closing.
         const double scale = e.stored() + e.dissipated() + std::abs(e.boundary_work) + std::abs(e_initial_);
         const double residual = std::abs(e.balance() - e_initial_);
         if (scale > 0.0 && residual > 0.5 * scale && e.stored() > 2.0 * std::abs(e_initial_))
-            why << "energy blow-up at step " << steps_ << " (the energy ledger no longer closes: "
-                << residual << " J created out of " << scale << " J)";
+            why << "energy blow-up " << where << " (the energy ledger no longer closes: " << residual
+                << " J created out of " << scale << " J)";
     }
     if (why.tellp() > 0) {
         why << "; timestep " << dt_ << " s against a damped stability estimate of " << dt_critical_
             << " s (dp_nratio = " << settings_.model.linear.dp_nratio
-            << ", dp_sratio = " << settings_.model.linear.dp_sratio
-            << "). Lower the timestep or timestep_safety, or check for overlapping disks.";
+            << ", dp_sratio = " << settings_.model.linear.dp_sratio << "); "
+            << likely_blowup_cause(settings_.model, dt_, dt_critical_, settings_.timestep.has_value());
         throw RunError(why.str());
     }
     (void)ctx;

@@ -149,6 +149,14 @@ public:
     void step(const RunContext& ctx);
     // Advances n steps, polling ctx for cancellation every few hundred steps.
     void run(std::uint64_t n, const RunContext& ctx);
+    // Names the scene stage now running ("genesis", "settle", "load", "wave", ...; a string
+    // literal, kept by pointer): a guard's RunError says in which stage, and at which step of it,
+    // the run went bad.
+    void set_stage(const char* name) {
+        stage_ = name;
+        stage_start_ = steps_;
+    }
+    const char* stage() const { return stage_; }
 
     // ---- observation ----
     double time() const { return time_; }
@@ -259,6 +267,8 @@ private:
     double e_boundary_work_ = 0.0;  // [J] work done on the disks by walls, drivers, constraints
     double e_absorbed_ = 0.0;       // [J] taken by absorbers
     double e_initial_ = 0.0;        // [J] ledger total at the first step, for the guard
+    const char* stage_ = nullptr;   // the scene stage running (set_stage), for the guards
+    std::uint64_t stage_start_ = 0; // steps_ when it began
     bool e_initial_set_ = false;
 };
 

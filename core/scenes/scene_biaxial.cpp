@@ -100,6 +100,7 @@ void add_side_walls(World& w, const Extent& e, double emod) {
 std::uint64_t confine(const BiaxialDef& d, World& w, double sigma3, double v_cap, const RunContext& ctx) {
     std::uint64_t steps = 0;
     int settled = 0;
+    w.set_stage("confine");
     while (settled < 100 && steps < static_cast<std::uint64_t>(d.confine_max_steps)) {
         const Measure m = measure(w);
         for (std::size_t k = 0; k < 4; ++k) servo(w, k, m, sigma3, d.servo_relaxation, v_cap);
@@ -160,6 +161,7 @@ void load_to_failure(const BiaxialDef& d, World& w, BiaxialTest& t, double v_cap
     sample(w, m0, m0.sigma3, t, peak);
     double sigma3_sum = 0.0;
     t.stop_reason = "max_strain";
+    w.set_stage("load");
     for (std::uint64_t step = 1;; ++step) {
         drive_platens(w, bottom, drive, t0);
         const Measure m = measure(w);

@@ -38,7 +38,10 @@ void copy_body(const Bodies& from, std::uint32_t i, Bodies& to) {
 }
 
 // Frees the carved disk from the cut: cycles with local damping and no walls.
-void relax(World& w, int steps, const RunContext& ctx) { w.run(static_cast<std::uint64_t>(steps), ctx); }
+void relax(World& w, int steps, const RunContext& ctx) {
+    w.set_stage("relax");
+    w.run(static_cast<std::uint64_t>(steps), ctx);
+}
 
 // The mean platen force per metre of thickness (compression positive) [N].
 double platen_force(const World& w) { return 0.5 * (w.walls()[1].force.y - w.walls()[0].force.y); }
@@ -67,6 +70,7 @@ void load_to_failure(const BrazilianDef& d, World& w, double diameter, Brazilian
     };
     sample();
     r.stop_reason = "max_strain";
+    w.set_stage("load");
     for (std::uint64_t step = 1;; ++step) {
         drive_platens(w, 0, drive, t0);
         w.step(ctx);

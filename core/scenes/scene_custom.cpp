@@ -145,6 +145,7 @@ CustomResult run_custom(const CustomDef& d, const RunContext& ctx) {
     const std::uint64_t total =
         d.steps > 0 ? d.steps : static_cast<std::uint64_t>(std::ceil(d.duration / world.timestep()));
     rec.maybe_sample(world, true);
+    world.set_stage("run");
     const std::uint64_t chunk = 256;
     for (std::uint64_t done = 0; done < total;) {
         if (ctx.cancelled()) throw Cancelled();

@@ -101,6 +101,7 @@ void load_to_failure(const UcsDef& d, UcsRig& rig, UcsResult& r, const RunContex
     snaps.at_peak.label = "peak";
     sample(rig, r, peak, peak_index, snaps);
     r.stop_reason = "max_strain";
+    w.set_stage("load");
     for (;;) {
         drive_platens(w, 0, drive);
         w.step(ctx);

@@ -389,6 +389,7 @@ void settle(const WaveDef& d, WaveModel& m, TimeFunction pulse, Dof source_dof, 
         b.fixed[i] |= dof_y;
         b.vy[i] = 0.0;
     }
+    w.set_stage("settle");
     w.run(steps, ctx);
     for (std::size_t i = 0; i < b.size(); ++i) {
         b.local_damping[i] = 0.0;
@@ -522,6 +523,7 @@ void run_with_probes(const WaveDef& d, WaveModel& m, Gauges& g, const RunPlan& p
     // returns (2 L / C), the velocity source's force over its velocity is the impedance rho C W.
     double f_src0 = 0.0;
     for (auto i : m.source) f_src0 += b.fy[i];
+    w.set_stage("wave");
     for (std::uint64_t s = 0; s < p.steps; ++s) {
         if ((s & 255u) == 0) {
             if (ctx.cancelled()) throw Cancelled();

@@ -107,7 +107,9 @@ double force_ratio(const World& w) {
 class Genesis {
 public:
     Genesis(const SpecimenDef& def, const RunContext& ctx)
-        : def_(def), ctx_(ctx), progress_(ctx), world_(packing_settings(def)) {}
+        : def_(def), ctx_(ctx), progress_(ctx), world_(packing_settings(def)) {
+        world_.set_stage("genesis");  // names the stage in a blow-up's message
+    }
 
     Specimen run();
 

@@ -316,3 +316,21 @@ TEST_F(RouterTest, JobInputsAtEveryState) {
     call(http::verb::delete_, "/jobs/" + id);  // dismissed: still there
     EXPECT_EQ(body(call(http::verb::get, "/jobs/" + id + "/inputs"))["inputs"]["steps"], 2000);
 }
+
+// Issue 15: a modulus or strength implausible for rock is a 422 naming the field and the likely
+// unit, unless the job sets allow_unusual.
+TEST_F(RouterTest, ImplausibleInputsAre422UnlessAllowUnusual) {
+    auto r = call(http::verb::post, "/processes/ucs/execution",
+                  R"({"inputs":{"fidelity":"fast","emod":55}})");
+    expect_problem(r, 422);
+    const json p = body(r);
+    ASSERT_EQ(p["errors"].size(), 3u) << r.body();  // emod, emod vs pb_emod, 0.1 MPa vs 55 Pa
+    EXPECT_EQ(p["errors"][0]["pointer"], "/inputs/emod");
+    EXPECT_NE(p["errors"][0]["message"].get<std::string>().find("did you mean 55 GPa = 5.5e+10?"), std::string::npos)
+        << r.body();
+    r = call(http::verb::post, "/processes/ucs/execution",
+             R"({"inputs":{"fidelity":"fast","emod":55,"allow_unusual":true}})");
+    EXPECT_EQ(r.result_int(), 201u) << r.body();
+    const json d = body(call(http::verb::get, "/processes/ucs"));
+    EXPECT_EQ(d["inputs"]["allow_unusual"]["schema"]["type"], "boolean");
+}
