@@ -494,7 +494,8 @@ int cmd_workflow(Session& s, const Args& a) {
         {"sweep", {{"job", sweep_id}, {"eta0_peak", r2.value("eta0_peak", json())}, {"rows", r2.value("rows", json::array())}}},
         {"calibrate", {{"job", cal_id}, {"status", r3.value("status", "")}, {"reason", r3.value("reason", "")},
                        {"beta_n", r3.value("beta_n", json())}, {"eta_target", r3.value("eta_target", json())},
-                       {"eta_achieved", r3.value("eta_achieved", json())}, {"iterations", r3.value("iterations", 0)}}}};
+                       {"eta_achieved", r3.value("eta_achieved", json())}, {"best_beta_n", r3.value("best_beta_n", json())},
+                       {"best_eta", r3.value("best_eta", json())}, {"iterations", r3.value("iterations", 0)}}}};
     if (s.json_output) {
         s.con.out << summary.dump(2) << '\n';
         return exit_ok;
@@ -510,8 +511,13 @@ int cmd_workflow(Session& s, const Args& a) {
     s.con.out << "sweep " << sweep_id << ":\n";
     print_value(s.con.out, summary["sweep"]["rows"], true);
     const json& c3 = summary["calibrate"];
-    s.con.out << "calibrate " << cal_id << ": " << str(c3, "status") << ", beta_n " << cell(c3["beta_n"]) << ", eta "
-              << cell(c3["eta_achieved"]) << " (target " << cell(c3["eta_target"]) << ")\n";
+    if (c3["beta_n"].is_null())  // no answer: the closest run, said as such
+        s.con.out << "calibrate " << cal_id << ": " << str(c3, "status") << ", no beta_n; closest run beta_n "
+                  << cell(c3["best_beta_n"]) << " gave eta " << cell(c3["best_eta"]) << " (target "
+                  << cell(c3["eta_target"]) << ")\n";
+    else
+        s.con.out << "calibrate " << cal_id << ": " << str(c3, "status") << ", beta_n " << cell(c3["beta_n"])
+                  << ", eta " << cell(c3["eta_achieved"]) << " (target " << cell(c3["eta_target"]) << ")\n";
     return exit_ok;
 }
 

@@ -57,12 +57,19 @@ CalibratePlan calibrate_step(const CalibrateDef& d, const std::vector<WavePoint>
         if (std::isfinite(tau) && tau > 0.0) r.first_guess_kv = tau / (share * zero.kv_tau_n_per_unit_dp_nratio_s);
     }
 
+    auto keep_best = [&](const WavePoint& best) {
+        r.best_beta_n = best.dp_nratio;
+        r.best_eta = eta_of(best);
+    };
     auto finish = [&](const std::string& status, const std::string& reason, std::optional<WavePoint> best) {
         r.status = status;
         r.reason = reason;
         if (best) {
-            r.beta_n = best->dp_nratio;
-            r.eta_achieved = eta_of(*best);
+            keep_best(*best);
+            if (status == "converged") {
+                r.beta_n = best->dp_nratio;
+                r.eta_achieved = eta_of(*best);
+            }
         }
         return plan;
     };
@@ -99,10 +106,7 @@ CalibratePlan calibrate_step(const CalibrateDef& d, const std::vector<WavePoint>
             if (!w.boundary_cp && zero.boundary_cp_m_s > 0.0) w.boundary_cp = zero.boundary_cp_m_s;
             w.measure_cs = false;  // the beta_n = 0 run measured C_s of this model
             plan.next = w;
-            if (best) {
-                r.beta_n = best->dp_nratio;
-                r.eta_achieved = eta_of(*best);
-            }
+            if (best) keep_best(*best);
             return plan;
         }
         case SolverStatus::converged:

@@ -35,8 +35,12 @@ struct CalibrateResult {
     std::string reason;
     double eta_target = 0.0;                // [-] as given
     double eta_target_model = 0.0;          // [-] converted to the model's gauge spacing
-    std::optional<double> beta_n;           // the calibrated dp_nratio
-    std::optional<double> eta_achieved;
+    std::optional<double> beta_n;           // the calibrated dp_nratio: set only when converged
+    std::optional<double> eta_achieved;     // [-] the eta it gives (only when converged)
+    // The run closest to the target so far, whatever the status: what an unreachable or
+    // exhausted calibration can offer, without passing for an answer.
+    std::optional<double> best_beta_n;
+    std::optional<double> best_eta;         // [-]
     std::optional<double> eta0;
     std::optional<double> first_guess_paper;  // Eq. 3.6 inverse (paper-compatible)
     std::optional<double> first_guess_kv;     // Kelvin-Voigt estimator

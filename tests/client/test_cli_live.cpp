@@ -177,3 +177,29 @@ TEST_F(CliLive, CancelIsNotDeleteAndExitCodesAreHonest) {
     ASSERT_EQ(j.code, exit_ok) << j.err;
     EXPECT_TRUE(json::parse(j.out)["inputs"].contains("emod"));
 }
+
+// Issue 15: a calibration that ends without an answer exits 4 from `submit --wait` and from
+// `wait`, says why on stderr, and its result holds beta_n null and the best point instead.
+TEST_F(CliLive, CalibrationWithoutAnAnswerExits4) {
+    // The fake runner's wave gives eta = 0.01 + 0.05 dp_nratio: 0.005 is below eta_0.
+    auto r = cli(server->url(), {"submit", "calibrate", "--set", "fidelity=fast", "--set", "eta_target=0.005", "--wait"});
+    EXPECT_EQ(r.code, exit_not_converged) << r.err;
+    EXPECT_NE(r.err.find("calibration unreachable"), std::string::npos) << r.err;
+    const std::string id = r.out.substr(0, 36);
+    auto w = cli(server->url(), {"wait", id});
+    EXPECT_EQ(w.code, exit_not_converged) << w.err;
+    auto res = cli(server->url(), {"--json", "result", id});
+    ASSERT_EQ(res.code, exit_ok) << res.err;
+    const json cal = json::parse(res.out);
+    EXPECT_TRUE(cal["beta_n"].is_null()) << res.out;
+    EXPECT_EQ(cal["best_beta_n"], 0.0);
+    EXPECT_EQ(cal["best_eta"], 0.01);
+    // Out of runs before the target (0.055 needs dp_nratio 0.9; two runs: beta 0 and one guess).
+    auto e = cli(server->url(), {"submit", "calibrate", "--set", "fidelity=fast", "--set", "eta_target=0.055", "--set",
+                                 "max_runs=2", "--set", "tolerance=0.001", "--wait"});
+    EXPECT_EQ(e.code, exit_not_converged) << e.err;
+    EXPECT_NE(e.err.find("calibration exhausted"), std::string::npos) << e.err;
+    // A converged one exits 0 (eta_0 = 0.01 is the target).
+    auto ok = cli(server->url(), {"submit", "calibrate", "--set", "fidelity=fast", "--set", "eta_target=0.01", "--wait"});
+    EXPECT_EQ(ok.code, exit_ok) << ok.err;
+}

@@ -54,6 +54,38 @@ TEST(CalibratePlan, AsksForBetaZeroFirstAndOneRunAtATime) {
     EXPECT_EQ(p.partial["status"], "running");
 }
 
+// Issue 15: a calibration without an answer carries no beta_n that looks like one: beta_n and
+// eta_achieved are null, best_beta_n and best_eta say what came closest.
+TEST(CalibratePlan, UnreachableAndExhaustedCarryNoBetaButTheBestPoint) {
+    // eta_0 = 0.01 above the target: unreachable after the beta_n = 0 run.
+    demcal::io::Plan p = demcal::io::plan("calibrate", {{"fidelity", "fast"}, {"eta_target", 0.005}},
+                                          {fake_wave(0.0, 0.01)});
+    ASSERT_TRUE(p.result.has_value());
+    EXPECT_EQ((*p.result)["status"], "unreachable");
+    EXPECT_TRUE((*p.result)["beta_n"].is_null()) << p.result->dump();
+    EXPECT_TRUE((*p.result)["eta_achieved"].is_null());
+    EXPECT_EQ((*p.result)["best_beta_n"], 0.0);
+    EXPECT_EQ((*p.result)["best_eta"], 0.01);
+    // Two runs allowed, the second misses the target: exhausted, the closer run is the best.
+    const json two = {{"fidelity", "fast"}, {"eta_target", 0.03}, {"max_runs", 2}};
+    p = demcal::io::plan("calibrate", two, {fake_wave(0.0, 0.01)});
+    ASSERT_EQ(p.next.size(), 1u);
+    EXPECT_TRUE(p.partial["beta_n"].is_null());  // running: no answer yet either
+    const double beta = p.next[0]["params"]["dp_nratio"];
+    p = demcal::io::plan("calibrate", two, {fake_wave(0.0, 0.01), fake_wave(beta, 0.02)});
+    ASSERT_TRUE(p.result.has_value());
+    EXPECT_EQ((*p.result)["status"], "exhausted");
+    EXPECT_TRUE((*p.result)["beta_n"].is_null()) << p.result->dump();
+    EXPECT_EQ((*p.result)["best_beta_n"], beta);
+    EXPECT_EQ((*p.result)["best_eta"], 0.02);
+    // Converged: beta_n is the answer.
+    p = demcal::io::plan("calibrate", {{"fidelity", "fast"}, {"eta_target", 0.01}}, {fake_wave(0.0, 0.01)});
+    ASSERT_TRUE(p.result.has_value());
+    EXPECT_EQ((*p.result)["status"], "converged");
+    EXPECT_EQ((*p.result)["beta_n"], 0.0);
+    EXPECT_EQ((*p.result)["eta_achieved"], 0.01);
+}
+
 namespace {
 
 json fake_ucs(double ucs, double e, double nu) {

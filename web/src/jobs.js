@@ -9,7 +9,7 @@ const KEY_RESULTS = {
   brazilian: ["tensile_strength_pa", "peak_force_n"],
   wave: ["cp_m_s", "eta_peak_mean", "eta_energy_mean", "particles"],
   sweep: ["points_done", "points_total", "eta0_peak", "cp_m_s"],
-  calibrate: ["status", "beta_n", "eta_achieved", "iterations"],
+  calibrate: ["status", "beta_n", "eta_achieved", "best_beta_n", "best_eta", "iterations"],
   genesis: ["specimen.particles", "specimen.porosity", "specimen.bonds", "specimen.coordination"],
   custom: ["steps", "time_s", "contacts_touching"],
 };
