@@ -256,7 +256,10 @@ paths:
         same job. Before the end: 404 result-not-ready, except `?partial=true` on a running sweep
         or calibration, which returns the results so far (header `Demcal-Partial: true`). A
         failed job answers with a problem document carrying the run's message (422 when the
-        runner rejected the inputs, 500 otherwise); a dismissed job answers 410.
+        runner rejected the inputs, 500 otherwise); a dismissed job answers 410, except a
+        dismissed sweep or calibration whose children had finished some runs: it answers 200 with
+        the partial result (its rows or history so far) plus `"status": "cancelled"` and
+        `"partial": true` (header `Demcal-Partial: true`).
 
         CSV (`?f=csv`, or `Accept: text/csv` before application/json): one tabular part of the
         result as RFC 4180 CSV with a header row — `part=` names it (list them with
@@ -283,7 +286,7 @@ paths:
           description: The result document (or one part as CSV).
           headers:
             Demcal-Partial:
-              description: '`true` when this is a partial result of a running composite job.'
+              description: '`true` when this is a partial result of a running (or dismissed) composite job.'
               schema: {type: string}
           content:
             application/json:

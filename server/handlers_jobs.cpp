@@ -127,6 +127,21 @@ Response handle_job_inputs(const Services& s, const Call& c) {
                          {{"jobID", id}, {"processID", rec->process_id}, {"inputs", inputs.is_discarded() ? json() : inputs}});
 }
 
+namespace {
+
+// The partial result of a dismissed composite: its rows so far, marked as cut short.
+Response cancelled_partial(const Call& c, const std::string& text) {
+    json body = json::parse(text, nullptr, false);
+    if (!body.is_object()) return raw_json_response(c, text);
+    body["status"] = "cancelled";
+    body["partial"] = true;
+    Response res = json_response(c, http::status::ok, body);
+    res.set("Demcal-Partial", "true");
+    return res;
+}
+
+}  // namespace
+
 Response handle_job_results(const Services& s, const Call& c) {
     const std::string& id = c.params[0];
     auto rec = find_job(s, id);
@@ -145,6 +160,10 @@ Response handle_job_results(const Services& s, const Call& c) {
                            problem_type::demcal("job-failed"), "Job failed", rec->message);
         }
         case JobStatus::dismissed:
+            // A dismissed sweep or calibration keeps what its finished children measured.
+            if (rec->composite) {
+                if (auto text = s.store.result(id, true)) return cancelled_partial(c, *text);
+            }
             return problem(c, http::status::gone, problem_type::demcal("job-dismissed"), "Job dismissed",
                            "job " + id + " was dismissed before it finished");
         case JobStatus::accepted:

@@ -20,7 +20,9 @@ nlohmann::json status_info(const JobRecord& job) {
     links.push_back({{"href", self}, {"rel", "self"}, {"type", "application/json"}, {"title", "this job"}});
     links.push_back({{"href", self + "/inputs"}, {"rel", "dem:inputs"}, {"type", "application/json"},
                      {"title", "the inputs as submitted"}});
-    if (job.status == JobStatus::successful || job.status == JobStatus::failed) {
+    // A dismissed composite keeps its finished children's rows (a partial result, "cancelled").
+    const bool kept = job.status == JobStatus::dismissed && job.composite && job.has_partial;
+    if (job.status == JobStatus::successful || job.status == JobStatus::failed || kept) {
         links.push_back({{"href", self + "/results"},
                          {"rel", "http://www.opengis.net/def/rel/ogc/1.0/results"},
                          {"type", "application/json"},

@@ -1,7 +1,7 @@
 // fake_runner: a stand-in for demcal-run with the same command line, exit codes and stderr
 // protocol, whose behaviour is chosen by the job's "steps" so server tests can exercise success,
 // failure, crashes and cancellation in milliseconds and independently of the engine:
-//   sleeps steps/10 ms (printing progress lines), then
+//   sleeps steps/10 ms (a wave job: $DEMCAL_FAKE_WAVE_MS if set), printing progress lines, then
 //   steps % 10 == 1 -> "run failed: fake failure", exit 1
 //   steps % 10 == 2 -> abort() (SIGABRT)
 //   steps % 10 == 3 -> "invalid input: /steps: fake rejection", exit 2
@@ -64,7 +64,11 @@ int main(int argc, char** argv) {
     log_line("start " + name);
     const auto params = job.value("params", nlohmann::json::object());
     const long long steps = params.value("steps", 0LL);
-    const auto total = std::chrono::milliseconds(steps / 10);
+    // DEMCAL_FAKE_WAVE_MS: a wave job (a sweep's child) takes this long, so a test can catch a
+    // sweep half done.
+    const char* wave_ms = std::getenv("DEMCAL_FAKE_WAVE_MS");
+    const auto total = std::chrono::milliseconds(job.value("scene", "") == "wave" && wave_ms ? std::atoll(wave_ms)
+                                                                                            : steps / 10);
     const auto start = std::chrono::steady_clock::now();
     std::cerr << "fake runner: " << name << " for " << total.count() << " ms\n";
     while (std::chrono::steady_clock::now() - start < total) {

@@ -511,3 +511,45 @@ TEST(RealRunner, SweepRunsChildrenOnThePoolAndDismissReachesThem) {
     for (const auto& k : json::parse(c.get("/jobs?parent=" + id2).body)["jobs"])
         EXPECT_TRUE(k["status"] == "dismissed" || k["status"] == "successful") << k.dump();
 }
+
+// Issue 15: a dismissed sweep keeps the rows of the children that finished: its results are the
+// partial result marked "cancelled" (200, Demcal-Partial), not a 410.
+TEST(ServerLive, DismissedSweepKeepsTheRowsOfItsFinishedChildren) {
+    TempDir dir;
+    ServerProcess server(dir.str(), {"--workers", "1"}, demcal::test::fake_runner(), {{"DEMCAL_FAKE_WAVE_MS", "250"}});
+    auto c = server.client();
+    auto r = c.request("POST", "/processes/sweep/execution",
+                       R"({"inputs":{"fidelity":"fast","dp_nratio_values":[0.1,0.2,0.3,0.4,0.5,0.6]}})");
+    ASSERT_EQ(r.status, 201) << r.body;
+    const std::string id = json::parse(r.body)["jobID"];
+    // Wait until three children (beta 0, 0.1, 0.2) are done, then dismiss: ~1 s of runs remain.
+    json s;
+    const auto deadline = Clock::now() + std::chrono::seconds(20);
+    while (Clock::now() < deadline) {
+        s = get_status(c, id);
+        if (s["dem:children"]["done"].get<int>() >= 3 || s["status"] != "running") break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ASSERT_EQ(s["status"], "running") << s.dump();
+    ASSERT_EQ(c.request("DELETE", "/jobs/" + id).status, 200);
+    const json after = get_status(c, id);
+    EXPECT_EQ(after["status"], "dismissed");
+    bool results_link = false;
+    for (const auto& l : after["links"]) results_link = results_link || l["href"] == "/jobs/" + id + "/results";
+    EXPECT_TRUE(results_link) << after.dump();
+    auto res = c.get("/jobs/" + id + "/results");
+    ASSERT_EQ(res.status, 200) << res.body;
+    EXPECT_EQ(res.header("demcal-partial"), "true");
+    const json partial = json::parse(res.body);
+    EXPECT_EQ(partial["status"], "cancelled");
+    EXPECT_EQ(partial["partial"], true);
+    ASSERT_GE(partial["rows"].size(), 3u) << res.body;
+    EXPECT_LT(partial["rows"].size(), 7u);
+    EXPECT_EQ(partial["rows"][0]["dp_nratio"], 0.0);
+    EXPECT_EQ(partial["rows"][2]["dp_nratio"], 0.2);
+    EXPECT_EQ(partial["points_total"], 7);
+    // A dismissed plain job still answers 410.
+    const std::string leaf = post_job(c, 600000)["jobID"];
+    ASSERT_EQ(c.request("DELETE", "/jobs/" + leaf).status, 200);
+    EXPECT_EQ(c.get("/jobs/" + leaf + "/results").status, 410);
+}
