@@ -777,8 +777,30 @@ components:
           items: {$ref: '#/components/schemas/Link'}
     Result:
       type: object
-      description: The scene's result document, as printed by demcal-run (with a provenance object).
+      description: >-
+        The scene's result document, as printed by demcal-run (with a provenance object). Shared
+        keys: warnings (the scene's; with allow_unusual the UNUSUAL INPUT findings first),
+        unusual_inputs, specimen_warnings (genesis's about the packing used, once), and for a
+        sweep or calibration run on the server child_jobs (the children's ids in plan order: row
+        k of a sweep, entry k of a calibration's history). A calibration that did not converge has
+        beta_n and eta_achieved null and best_beta_n, best_eta for the closest run.
       additionalProperties: true
+      properties:
+        warnings: {type: array, items: {type: string}}
+        specimen_warnings: {type: array, items: {type: string}}
+        unusual_inputs:
+          type: array
+          items: {$ref: '#/components/schemas/FieldError'}
+        child_jobs: {type: array, items: {type: string}}
+        provenance:
+          type: object
+          additionalProperties: true
+          properties:
+            job_id: {type: string}
+            host: {type: string}
+            started: {type: string, format: date-time}
+            finished: {type: string, format: date-time}
+            specimen_cache_key: {type: string}
     FieldError:
       type: object
       required: [pointer, message]

@@ -163,22 +163,41 @@ json wait_for(Session& s, const std::string& id, double timeout_s) {
 }
 
 // A finished calibration without an answer exits 4, whatever the job's own status.
-int calibration_exit(Session& s, const json& st) {
-    if (str(st, "processID") != "calibrate" || str(st, "status") != "successful") return exit_ok;
-    json r = s.call("GET", "/jobs/" + str(st, "jobID") + "/results");
-    const std::string status = str(r, "status");
+int calibration_exit(Session& s, const std::string& process, const json& result) {
+    if (process != "calibrate" || result.is_null()) return exit_ok;
+    const std::string status = str(result, "status");
     if (status == "converged") return exit_ok;
-    s.con.err << "demcal: calibration " << status << ": " << str(r, "reason") << '\n';
+    s.con.err << "demcal: calibration " << status << ": " << str(result, "reason") << '\n';
     return exit_not_converged;
 }
 
+// The end of --wait: the status, then what the job found (its key results, a sweep's table) and
+// every warning (on stderr, so a pipe still gets the data). With --json: the status document
+// plus "key_results" and "warnings".
 int finish_wait(Session& s, const json& st) {
-    if (s.json_output)
-        s.con.out << st.dump(2) << '\n';
-    else
+    const std::string process = str(st, "processID");
+    json result;
+    if (str(st, "status") == "successful") result = s.call("GET", "/jobs/" + str(st, "jobID") + "/results");
+    const std::vector<std::string> warnings = result.is_null() ? std::vector<std::string>() : result_warnings(result);
+    if (s.json_output) {
+        json out = st;
+        if (!result.is_null()) {
+            out["key_results"] = key_results(process, result);
+            out["warnings"] = warnings;
+        }
+        s.con.out << out.dump(2) << '\n';
+    } else {
         s.con.out << status_line(st) << '\n';
+        if (!result.is_null()) {
+            const json keys = key_results(process, result);
+            for (const auto& [k, v] : keys.items()) s.con.out << "  " << k << ": " << cell(v) << '\n';
+            if (process == "sweep") print_table(s.con.out, sweep_table(result));
+            if (process == "calibrate") print_table(s.con.out, calibrate_table(result));
+        }
+    }
+    for (const auto& w : warnings) s.con.err << "demcal: warning: " << w << '\n';
     const int rc = exit_for_status(str(st, "status"));
-    return rc == exit_ok ? calibration_exit(s, st) : rc;
+    return rc == exit_ok ? calibration_exit(s, process, result) : rc;
 }
 
 // Ctrl-C while waiting stops the waiting, not the job.
@@ -289,7 +308,8 @@ int cmd_wait(Session& s, const Args& a) {
 void define_result(CLI::App& c, Args& a) {
     c.add_option("id", a.id, "job id")->required();
     c.add_option("--get", a.get_path, "print only this part, e.g. --get rows or --get provenance.seed");
-    c.add_flag("--table", a.table, "print an array of objects (e.g. a sweep's rows) as a table");
+    c.add_flag("--table", a.table, "print a list of objects or an object of columns (a curve) as a table; a "
+                                   "sweep: beta_n, eta [%] and the child job per row");
     c.add_option("-o,--output", a.out_dir, "write <dir>/<id>.json instead of printing");
     c.add_flag("--partial", a.partial, "a running sweep/calibration: the results so far");
     c.add_flag("--csv", a.csv, "print one tabular part as CSV (see --part)");
@@ -343,8 +363,14 @@ int cmd_result(Session& s, const Args& a) {
         s.con.out << file.string() << '\n';
     } else if (!a.get_path.empty() || a.table) {
         const json& part = a.get_path.empty() ? r : at_path(r, a.get_path);
+        const std::string scene = str(r, "scene");
+        const bool rows = a.get_path.empty() || a.get_path == "rows" || a.get_path == "history";
         if (s.json_output)
             s.con.out << part.dump() << '\n';
+        else if (a.table && rows && scene == "sweep")
+            print_table(s.con.out, sweep_table(r));  // beta_n first, eta in %, the child jobs
+        else if (a.table && rows && scene == "calibrate")
+            print_table(s.con.out, calibrate_table(r));
         else
             print_value(s.con.out, part, a.table);
     } else {
@@ -509,7 +535,7 @@ int cmd_workflow(Session& s, const Args& a) {
     print_value(s.con.out, rows, true);
     s.con.out << "micro-parameters: " << cs["free_parameters"].dump() << '\n';
     s.con.out << "sweep " << sweep_id << ":\n";
-    print_value(s.con.out, summary["sweep"]["rows"], true);
+    print_table(s.con.out, sweep_table(r2));
     const json& c3 = summary["calibrate"];
     if (c3["beta_n"].is_null())  // no answer: the closest run, said as such
         s.con.out << "calibrate " << cal_id << ": " << str(c3, "status") << ", no beta_n; closest run beta_n "

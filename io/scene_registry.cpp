@@ -366,10 +366,48 @@ json resolved_params(std::string_view scene, const json& params) {
 
 double estimate_cost(std::string_view scene, const json& params) { return entry(scene).cost(prepared(scene, params)); }
 
+namespace {
+
+// The specimen a static test packs (its genesis warnings are computed from the stats its result
+// reports); the wave scene reports its own from the core.
+std::optional<SpecimenDef> static_specimen(std::string_view scene, const json& params) {
+    if (scene == "ucs") return ucs_def_from_json(params).specimen;
+    if (scene == "biaxial") return biaxial_def_from_json(params).specimen;
+    if (scene == "brazilian") return brazilian_def_from_json(params).specimen;
+    return std::nullopt;
+}
+
+SpecimenStats stats_from_json(const json& s) {
+    SpecimenStats st;
+    st.particles = s.value("particles", std::size_t{0});
+    st.porosity = s.value("porosity", 0.0);
+    st.floaters = s.value("floaters", std::size_t{0});
+    return st;
+}
+
+// Each warning once, in order of first appearance.
+void append_unique(json& list, const json& more) {
+    if (!more.is_array()) return;
+    for (const auto& w : more)
+        if (std::find(list.begin(), list.end(), w) == list.end()) list.push_back(w);
+}
+
+}  // namespace
+
+void add_specimen_warnings(std::string_view scene, const json& params, json& result) {
+    if (!result.is_object() || result.contains("specimen_warnings")) return;
+    if (!result.contains("specimen") || !result["specimen"].is_object()) return;
+    const auto def = static_specimen(scene, prepared(scene, params));
+    if (!def) return;
+    result["specimen_warnings"] = specimen_warnings(*def, stats_from_json(result["specimen"]));
+}
+
 json run_leaf(std::string_view scene, const json& params, const RunContext& ctx) {
     const SceneEntry& e = entry(scene);
     if (!e.run) throw InputError("/scene", std::string(scene) + " is a composite scene: use plan()");
-    return e.run(prepared(scene, params), ctx);
+    json r = e.run(prepared(scene, params), ctx);
+    add_specimen_warnings(scene, params, r);
+    return r;
 }
 
 Plan plan(std::string_view scene, const json& params, const std::vector<json>& children) {
@@ -379,12 +417,20 @@ Plan plan(std::string_view scene, const json& params, const std::vector<json>& c
     // The children run the same unusual model: they inherit the permission.
     if (allows_unusual(scene, params))
         for (json& child : p.next) child["params"][allow_unusual_key] = true;
+    // The children's specimen warnings once (a sweep's hundred runs share one specimen).
+    json specimen = json::array();
+    for (const json& c : children)
+        if (c.is_object() && c.contains("specimen_warnings")) append_unique(specimen, c["specimen_warnings"]);
+    if (!specimen.empty()) {
+        if (p.partial.is_object()) p.partial["specimen_warnings"] = specimen;
+        if (p.result && p.result->is_object()) (*p.result)["specimen_warnings"] = specimen;
+    }
     return p;
 }
 
 json run_scene(std::string_view scene, const json& params, const RunContext& ctx) {
     const SceneEntry& e = entry(scene);
-    if (e.run) return e.run(prepared(scene, params), ctx);
+    if (e.run) return run_leaf(scene, params, ctx);
     // Composite: drive plan() in-process. The children of one plan step are independent: they
     // run on ctx.threads worker threads of one OpenMP thread each (the io layer, not the core,
     // owns these threads), results kept in plan order.

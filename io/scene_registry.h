@@ -72,7 +72,14 @@ std::optional<std::string> specimen_cache_key(std::string_view scene, const json
 // Rough job size: particles x steps (for the server's job-size cap). Throws InputError.
 double estimate_cost(std::string_view scene, const json& params);
 
-// Runs a leaf scene to its result JSON. Throws InputError (bad params) or RunError (run failed).
+// The genesis warnings about the specimen a result used (porosity off target, floaters), under
+// result["specimen_warnings"], once: not mixed into the scene's own "warnings", and a composite's
+// result holds its children's once (plan()). The static tests get them here from the stats they
+// report; the wave scene reports its own.
+void add_specimen_warnings(std::string_view scene, const json& params, json& result);
+
+// Runs a leaf scene to its result JSON (with its specimen warnings). Throws InputError (bad
+// params) or RunError (run failed).
 json run_leaf(std::string_view scene, const json& params, const RunContext& ctx);
 
 // One step of a composite scene.

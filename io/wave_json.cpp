@@ -348,6 +348,7 @@ json wave_result_to_json(const WaveResult& r, const WaveOutput& out) {
     }
     o["snapshots"] = snapshots_to_json(r.snapshots);
     o["warnings"] = r.warnings;
+    o["specimen_warnings"] = r.specimen_warnings;
     return o;
 }
 

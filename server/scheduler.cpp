@@ -89,6 +89,11 @@ void Scheduler::advance(const std::string& parent_id) {
         forget_children();
         return fail(parent_id, std::string("planning failed: ") + e.what());
     }
+    // The child jobs in plan order: row k of a sweep (entry k of a calibration's history) is
+    // child k, so a client can show which job measured which row.
+    json child_jobs = json::array();
+    for (const auto& k : kids) child_jobs.push_back(k.id);
+    if (plan.partial.is_object()) plan.partial["child_jobs"] = child_jobs;
     auto partial = plan.partial.is_null() ? std::optional<std::string>() : std::optional<std::string>(plan.partial.dump());
 
     if (mid_batch) {
@@ -102,12 +107,15 @@ void Scheduler::advance(const std::string& parent_id) {
         // reproduced from its result alone; its cost is spread over children on the pool, so
         // it states the children and the start instead of threads and one wall time.
         json result = *plan.result;
+        result["child_jobs"] = std::move(child_jobs);
         io::add_unusual_warnings(parent->process_id, params, result);
         json prov = io::provenance(parent->process_id, io::resolved_params(parent->process_id, params), 0, 0.0);
         prov.erase("threads");
         prov.erase("wall_time_s");
         prov["children"] = total;
         prov["started"] = parent->started ? json(*parent->started) : json();
+        prov["finished"] = io::utc_now();
+        prov["job_id"] = parent_id;
         result["provenance"] = std::move(prov);
         if (store_.composite_success(parent_id, result.dump()))
             spdlog::info("job {} successful ({} children)", parent_id, total);

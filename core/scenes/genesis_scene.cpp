@@ -92,13 +92,18 @@ GenesisResult run_genesis(const GenesisDef& def, const RunContext& ctx) {
     r.snapshots[0].label = "specimen";
     fill_snapshot(s.bodies, s.contacts, {}, {}, def.specimen.periodic_x ? s.box_x_max - s.box_x_min : 0.0,
                   r.snapshots[0]);
-    if (std::abs(s.stats.porosity - def.specimen.porosity) > 0.01)
-        r.warnings.push_back("porosity " + num(s.stats.porosity) + " differs from the target " +
-                             num(def.specimen.porosity) + " by more than 0.01: the confining stress, not the "
-                             "target, sets the final packing density");
-    if (static_cast<double>(s.stats.floaters) > 0.01 * static_cast<double>(s.stats.particles))
-        r.warnings.push_back(std::to_string(s.stats.floaters) + " floaters (> 1 % of the disks)");
+    r.warnings = specimen_warnings(def.specimen, s.stats);
     return r;
+}
+
+std::vector<std::string> specimen_warnings(const SpecimenDef& def, const SpecimenStats& stats) {
+    std::vector<std::string> w;
+    if (std::abs(stats.porosity - def.porosity) > 0.01)
+        w.push_back("porosity " + num(stats.porosity) + " differs from the target " + num(def.porosity) +
+                    " by more than 0.01: the confining stress, not the target, sets the final packing density");
+    if (static_cast<double>(stats.floaters) > 0.01 * static_cast<double>(stats.particles))
+        w.push_back(std::to_string(stats.floaters) + " floaters (> 1 % of the disks)");
+    return w;
 }
 
 }  // namespace demcal

@@ -54,6 +54,10 @@ TimedSpecimen generate_specimen_timed(const SpecimenDef& def, const RunContext& 
 
 GenesisResult run_genesis(const GenesisDef& def, const RunContext& ctx);
 
+// What genesis warns about a packing it made from `def` (porosity off the target, floaters): the
+// genesis result's warnings, and the "specimen_warnings" of every result that packs or reuses it.
+std::vector<std::string> specimen_warnings(const SpecimenDef& def, const SpecimenStats& stats);
+
 // Empties the in-memory specimen cache (tests; files in ctx.cache_dir are kept).
 void clear_specimen_cache();
 

@@ -42,6 +42,7 @@ struct WaveModel {
     double width = 0.0;               // [m] across the propagation direction (a chain: one disk)
     double area = 0.0;                // [m^2] model area for the bulk density
     double genesis_wall_s = 0.0;      // [s] spent generating the packing (0: cached)
+    std::vector<std::string> specimen_warnings;  // genesis's about the packing (none for a chain)
 };
 
 WaveModel build_chain(const WaveDef& d) {
@@ -49,7 +50,7 @@ WaveModel build_chain(const WaveDef& d) {
     s.model = d.model;
     s.timestep = d.timestep;
     s.timestep_safety = d.timestep_safety;
-    WaveModel m{World(s), {}, {}, 0.0, 0.0, 0.0, d.d_max, 0.0, 0.0};
+    WaveModel m{World(s), {}, {}, 0.0, 0.0, 0.0, d.d_max, 0.0, 0.0, {}};
     const double r = 0.5 * d.d_max;
     const auto n = static_cast<std::size_t>(std::llround(d.length / d.d_max));
     Bodies& b = m.world.bodies();
@@ -76,8 +77,9 @@ WaveModel build_packing(const WaveDef& d, const RunContext& ctx) {
     s.timestep_safety = d.timestep_safety;
     if (sd.periodic_x) s.periodic_x = std::make_pair(spec.box_x_min, spec.box_x_max);
     WaveModel m{world_from_specimen(spec, s), {}, {}, spec.box_x_min, spec.box_x_max, 0.0,
-                spec.box_x_max - spec.box_x_min, 0.0, ts.wall_time_s};
+                spec.box_x_max - spec.box_x_min, 0.0, ts.wall_time_s, {}};
     m.world.set_model(d.model);  // mix the dashpots in, keeping bonds and forces
+    m.specimen_warnings = specimen_warnings(sd, spec.stats);
     const Bodies& b = m.world.bodies();
     double lo = 1e300, hi = -1e300;
     for (std::size_t i = 0; i < b.size(); ++i) {
@@ -571,6 +573,7 @@ WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx, Pass pass) {
     res.dp_sratio = d.model.linear.dp_sratio;
     res.particles = w.bodies().size();
     res.genesis_wall_s = m.genesis_wall_s;
+    res.specimen_warnings = m.specimen_warnings;
     // the physical bulk density; the waves feel the inertial one (density_scale times it)
     res.bulk_density = total_mass(w.bodies()) / m.area / d.density_scale;
 

@@ -155,6 +155,7 @@ struct WaveResult {
     double dp_sratio = 0.0;            // [-]
     std::size_t particles = 0;
     double genesis_wall_s = 0.0;       // [s] generating the packing in this run (0: from a cache)
+    std::vector<std::string> specimen_warnings;  // genesis's about the packing, once (not in warnings)
     double bulk_density = 0.0;         // [kg/m^3]
     double timestep_s = 0.0;
     std::uint64_t steps = 0;

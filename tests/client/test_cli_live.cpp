@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "client/cli.h"
@@ -202,4 +203,53 @@ TEST_F(CliLive, CalibrationWithoutAnAnswerExits4) {
     // A converged one exits 0 (eta_0 = 0.01 is the target).
     auto ok = cli(server->url(), {"submit", "calibrate", "--set", "fidelity=fast", "--set", "eta_target=0.01", "--wait"});
     EXPECT_EQ(ok.code, exit_ok) << ok.err;
+}
+
+// Issue 15: --wait ends with the key results, the sweep's table (beta_n first, eta in %, child
+// jobs) and every warning (an allow_unusual run's included); --json numbers round-trip.
+TEST_F(CliLive, WaitPrintsKeyResultsTablesAndWarningsAndJsonIsFullPrecision) {
+    auto r = cli(server->url(), {"submit", "sweep", "--set", "fidelity=fast", "--set", "dp_nratio_values=[0.1,0.2]",
+                                 "--set", "emod=55", "--set", "allow_unusual=true", "--wait"});
+    ASSERT_EQ(r.code, exit_ok) << r.err;
+    const std::string id = r.out.substr(0, 36);
+    EXPECT_NE(r.out.find("  eta0_peak: 0.01\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("beta_n  eta_peak [%]"), std::string::npos) << r.out;
+    EXPECT_NE(r.err.find("demcal: warning: UNUSUAL INPUT (run with allow_unusual): emod = 55 Pa"), std::string::npos)
+        << r.err;
+    // the table's job column holds the children's ids, in plan order
+    auto kids = cli(server->url(), {"--json", "jobs", "--parent", id});
+    ASSERT_EQ(kids.code, exit_ok);
+    std::map<int, std::string> by_index;
+    const json kid_list = json::parse(kids.out);
+    for (const auto& k : kid_list["jobs"]) by_index[k["dem:childIndex"].get<int>()] = k["jobID"].get<std::string>();
+    ASSERT_EQ(by_index.size(), 3u) << kids.out << r.out;
+    auto table = cli(server->url(), {"result", id, "--table"});
+    ASSERT_EQ(table.code, exit_ok) << table.err;
+    std::istringstream lines(table.out);
+    std::string header, row0, row1;
+    std::getline(lines, header);
+    std::getline(lines, row0);
+    std::getline(lines, row1);
+    EXPECT_EQ(header.rfind("beta_n", 0), 0u) << table.out;
+    EXPECT_NE(header.find("eta_peak [%]"), std::string::npos);
+    EXPECT_EQ(row1.rfind("0.1 ", 0), 0u) << table.out;
+    EXPECT_NE(row1.find(" 1.5 "), std::string::npos) << table.out;  // eta = 0.015 as 1.5 %
+    EXPECT_NE(row1.find(by_index[1]), std::string::npos) << table.out;
+    EXPECT_NE(row0.find(by_index[0]), std::string::npos) << table.out;
+    // --json: every digit (0.01 + 0.05 * 0.1 is not 0.015 in binary); for people, 5 digits.
+    auto precise = cli(server->url(), {"--json", "result", id, "--get", "rows.1.eta_peak"});
+    ASSERT_EQ(precise.code, exit_ok) << precise.err;
+    EXPECT_EQ(json::parse(precise.out).get<double>(), 0.01 + 0.05 * 0.1);
+    EXPECT_EQ(cli(server->url(), {"result", id, "--get", "rows.1.eta_peak"}).out, "0.015\n");
+    // --json --wait: the status document plus the key results and the warnings
+    auto j = cli(server->url(), {"--json", "wait", id});
+    ASSERT_EQ(j.code, exit_ok) << j.err;
+    const json doc = json::parse(j.out);
+    EXPECT_EQ(doc["status"], "successful");
+    EXPECT_EQ(doc["key_results"]["points_total"], 3);
+    EXPECT_EQ(doc["warnings"][0].get<std::string>().rfind("UNUSUAL INPUT", 0), 0u) << j.out;
+    // not a table: said why
+    auto notab = cli(server->url(), {"result", id, "--get", "provenance", "--table"});
+    EXPECT_EQ(notab.code, exit_usage);
+    EXPECT_NE(notab.err.find("not a table"), std::string::npos) << notab.err;
 }

@@ -161,3 +161,25 @@ TEST(ModelFrom, TheCalibratedParametersBecomeTheScenesUnlessNamed) {
     ASSERT_FALSE(e2.empty());
     EXPECT_EQ(e2.front().pointer, "/model_from/emod");
 }
+
+// Issue 15: the genesis warnings about a specimen come once, under specimen_warnings: a static
+// test's from the stats it reports (not mixed into its own warnings), a composite's once for all
+// its children.
+TEST(SpecimenWarnings, OnceUnderTheirOwnKey) {
+    json ucs = {{"scene", "ucs"}, {"warnings", {"the scene's own"}},
+                {"specimen", {{"particles", 1000}, {"porosity", 0.30}, {"floaters", 50}}}};
+    demcal::io::add_specimen_warnings("ucs", {{"fidelity", "fast"}}, ucs);
+    ASSERT_EQ(ucs["specimen_warnings"].size(), 2u) << ucs.dump();  // porosity off the target, 5 % floaters
+    EXPECT_NE(ucs["specimen_warnings"][0].get<std::string>().find("porosity 0.3 differs"), std::string::npos);
+    EXPECT_EQ(ucs["warnings"], json({"the scene's own"}));
+    json fine = {{"specimen", {{"particles", 1000}, {"porosity", 0.16}, {"floaters", 0}}}};
+    demcal::io::add_specimen_warnings("ucs", {{"fidelity", "fast"}, {"porosity", 0.16}}, fine);
+    EXPECT_TRUE(fine["specimen_warnings"].empty());
+    // A sweep's children share the specimen: its result says so once.
+    json w0 = fake_wave(0.0, 0.01), w1 = fake_wave(0.2, 0.02);
+    w0["specimen_warnings"] = w1["specimen_warnings"] = {"porosity 0.2 differs from the target"};
+    const json params = {{"fidelity", "fast"}, {"dp_nratio_values", {0.2}}};
+    const demcal::io::Plan p = demcal::io::plan("sweep", params, {w0, w1});
+    ASSERT_TRUE(p.result.has_value());
+    EXPECT_EQ((*p.result)["specimen_warnings"], json({"porosity 0.2 differs from the target"}));
+}

@@ -471,7 +471,20 @@ TEST(RealRunner, EveryProcessKindRunsToItsResult) {
         ASSERT_EQ(r.status, 200) << kinds[k].first;
         const json result = json::parse(r.body);
         EXPECT_TRUE(result.contains(kinds[k].second.second)) << kinds[k].first << ": " << r.body.substr(0, 300);
-        EXPECT_TRUE(result.contains("provenance")) << kinds[k].first;
+        ASSERT_TRUE(result.contains("provenance")) << kinds[k].first;
+        // Issue 15: provenance says which job, where and when, and which cached specimen.
+        const json& prov = result["provenance"];
+        const std::string& kind = kinds[k].first;
+        EXPECT_EQ(prov.value("job_id", ""), ids[k]) << kind;
+        EXPECT_FALSE(prov.value("host", "").empty()) << kind;
+        EXPECT_LE(prov.value("started", "~"), prov.value("finished", "")) << kind;  // RFC 3339 UTC sorts
+        EXPECT_EQ(prov.value("started", "").size(), 24u) << kind;
+        if (kind == "genesis" || kind == "ucs") {
+            EXPECT_EQ(prov.value("specimen_cache_key", "").rfind("specimen-", 0), 0u) << kind << ": " << prov.dump();
+            EXPECT_TRUE(result.contains("specimen_warnings") || kind == "genesis") << kind;
+        } else {
+            EXPECT_FALSE(prov.contains("specimen_cache_key")) << kind;  // a chain packs no specimen
+        }
     }
 }
 
@@ -527,7 +540,8 @@ TEST(ServerLive, DismissedSweepKeepsTheRowsOfItsFinishedChildren) {
     const auto deadline = Clock::now() + std::chrono::seconds(20);
     while (Clock::now() < deadline) {
         s = get_status(c, id);
-        if (s["dem:children"]["done"].get<int>() >= 3 || s["status"] != "running") break;
+        const bool final = s["status"] == "successful" || s["status"] == "failed" || s["status"] == "dismissed";
+        if (s["dem:children"]["done"].get<int>() >= 3 || final) break;
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     ASSERT_EQ(s["status"], "running") << s.dump();
