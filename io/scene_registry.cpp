@@ -51,11 +51,7 @@ UnusualInputs specimen_unusual(const SpecimenDef& s) {
     check_plausible_confinement(s.confining_stress, "/confining_stress", s.model, u);
     return u;
 }
-UnusualInputs wave_unusual(const WaveDef& w) {
-    UnusualInputs u = unusual_model_inputs(w.model, "");
-    check_plausible_confinement(w.confining_stress, "/confining_stress", w.model, u);
-    return u;
-}
+UnusualInputs wave_unusual(const WaveDef& w) { return specimen_unusual(w.specimen); }
 UnusualInputs unusual_genesis(const json& p) { return specimen_unusual(genesis_def_from_json(p).specimen); }
 UnusualInputs unusual_ucs(const json& p) {
     const UcsDef d = ucs_def_from_json(p);
@@ -132,7 +128,7 @@ json resolve_calibrate(const json& p) { return calibrate_def_to_json(calibrate_d
 double cost_calibrate(const json& p) {
     const CalibrateDef d = calibrate_def_from_json(p);
     WaveDef w = d.wave;
-    w.model.linear.dp_nratio = d.beta_max;  // the most expensive run it may ask for
+    w.specimen.model.linear.dp_nratio = d.beta_max;  // the most expensive run it may ask for
     return d.max_runs * estimate_wave_cost(w);
 }
 
