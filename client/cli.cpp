@@ -102,9 +102,11 @@ int report_failure(const Console& con, const HttpFailure& f) {
 }
 
 int exit_for_status(const std::string& status) {
-    if (status == "successful") return exit_ok;
-    if (status == "failed" || status == "dismissed") return exit_job_failed;
-    return exit_ok;
+    switch (parse_job_state(status)) {
+        case JobState::failed:
+        case JobState::dismissed: return exit_job_failed;
+        default: return exit_ok;
+    }
 }
 
 // Polls until the job is final; progress on stderr (a bar on a terminal, lines otherwise).
@@ -177,7 +179,7 @@ int calibration_exit(Session& s, const std::string& process, const json& result)
 int finish_wait(Session& s, const json& st) {
     const std::string process = str(st, "processID");
     json result;
-    if (str(st, "status") == "successful") result = s.call("GET", "/jobs/" + str(st, "jobID") + "/results");
+    if (parse_job_state(str(st, "status")) == JobState::successful) result = s.call("GET", "/jobs/" + str(st, "jobID") + "/results");
     const std::vector<std::string> warnings = result.is_null() ? std::vector<std::string>() : result_warnings(result);
     if (s.json_output) {
         json out = st;
@@ -490,7 +492,7 @@ json submit(Session& s, const std::string& process, const json& inputs) {
 
 json finished_result(Session& s, const std::string& process, const json& status) {
     const std::string id = str(status, "jobID");
-    if (str(status, "status") != "successful")
+    if (parse_job_state(str(status, "status")) != JobState::successful)
         throw UsageError(process + " job " + id + " ended " + str(status, "status") + ": " + str(status, "message"));
     return s.call("GET", "/jobs/" + id + "/results");
 }

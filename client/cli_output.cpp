@@ -18,9 +18,28 @@ std::string str(const json& j, const char* key) {
     return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
 }
 
-bool is_final_status(const std::string& status) {
-    return status == "successful" || status == "failed" || status == "dismissed";
+namespace {
+constexpr std::pair<JobState, const char*> job_state_names[] = {
+    {JobState::accepted, "accepted"}, {JobState::running, "running"},     {JobState::successful, "successful"},
+    {JobState::failed, "failed"},     {JobState::dismissed, "dismissed"},
+};
+}  // namespace
+
+JobState parse_job_state(const std::string& status) {
+    for (const auto& [s, name] : job_state_names)
+        if (status == name) return s;
+    return JobState::unknown;
 }
+
+const char* to_string(JobState s) {
+    for (const auto& [k, name] : job_state_names)
+        if (k == s) return name;
+    return "unknown";
+}
+
+bool is_final(JobState s) { return s == JobState::successful || s == JobState::failed || s == JobState::dismissed; }
+
+bool is_final_status(const std::string& status) { return is_final(parse_job_state(status)); }
 
 std::string status_line(const json& s) {
     std::ostringstream line;

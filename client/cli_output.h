@@ -13,6 +13,12 @@ namespace demcal::client {
 
 // j[key] if it is a string, else "".
 std::string str(const nlohmann::json& j, const char* key);
+
+// A job's status as the API spells it (OGC API - Processes 1.0); one table both ways.
+enum class JobState { accepted, running, successful, failed, dismissed, unknown };
+JobState parse_job_state(const std::string& status);
+const char* to_string(JobState s);
+bool is_final(JobState s);
 bool is_final_status(const std::string& status);
 
 // "<id>  <process>  <status>  <progress>%  <message>  (children d/t)"

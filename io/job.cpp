@@ -173,7 +173,7 @@ std::optional<std::string> first_non_finite(const nlohmann::json& v) {
 
 void require_finite_result(const nlohmann::json& result, std::string_view scene) {
     if (auto p = first_non_finite(result))
-        throw RunError("run failed: the " + std::string(scene) + " result holds a non-finite number at " + *p +
+        throw RunError("the " + std::string(scene) + " result holds a non-finite number at " + *p +
                        ": the run blew up (likely an implausible input: a modulus, density, velocity or "
                        "timestep far from rock's; see the warnings and the process description's ranges)");
 }

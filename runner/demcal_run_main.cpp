@@ -22,6 +22,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "io/failure_class.h"
 #include "io/job.h"
 #include "io/scene_registry.h"
 #include "omp_wait_policy.h"
@@ -98,13 +99,10 @@ int main(int argc, char** argv) {
         std::cout << result.dump(1) << '\n';
         return 0;
     } catch (const demcal::InputError& e) {
-        std::cerr << "invalid input: " << e.what() << '\n';
+        std::cerr << demcal::io::failure_message(demcal::io::FailureClass::invalid_input, e.what()) << '\n';
         return 2;
-    } catch (const demcal::RunError& e) {
-        std::cerr << "run failed: " << e.what() << '\n';
-        return 1;
-    } catch (const std::exception& e) {
-        std::cerr << "run failed: " << e.what() << '\n';
+    } catch (const std::exception& e) {  // RunError and the rest
+        std::cerr << demcal::io::failure_message(demcal::io::FailureClass::run_failed, e.what()) << '\n';
         return 1;
     }
 }

@@ -18,6 +18,8 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <deque>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -30,6 +32,7 @@
 namespace demcal::server {
 
 class ChildProcess;
+struct ExitStatus;
 
 struct LocalExecutorConfig {
     std::string runner;     // path to demcal-run
@@ -61,8 +64,23 @@ private:
         ChildProcess* child = nullptr;
         bool cancel = false;
     };
+    // What watching a run found.
+    struct Watch {
+        bool dismissed = false;  // the job was dismissed (or its attempt superseded) meanwhile
+        bool shutdown = false;   // the server is stopping
+        std::deque<std::string> log_tail;  // the runner's last stderr lines (progress lines aside)
+    };
     void loop(int index);
+    // The stages of a leaf run (run_leaf lists them).
     void run_leaf(const ClaimedJob& job, int index);
+    std::unique_ptr<ChildProcess> start_runner(const ClaimedJob& job, const std::string& job_file,
+                                               const std::string& out_file);
+    void attach(int index, const std::string& job_id, ChildProcess* child);
+    void detach(int index);
+    Watch watch_run(const ClaimedJob& job, int index, ChildProcess& child);
+    void record_outcome(const ClaimedJob& job, const Watch& watch, const ExitStatus& status,
+                        const std::string& out_file, double secs);
+    void record_result(const ClaimedJob& job, const std::string& text, double secs);
 
     LocalExecutorConfig config_;
     JobStore& store_;

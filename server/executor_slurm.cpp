@@ -1,5 +1,7 @@
 #include "server/executor_slurm.h"
 
+#include "io/failure_class.h"
+
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -331,7 +333,7 @@ SlurmExecutor::Outcome SlurmExecutor::ingest(Run& run) {
         if (!text) throw std::runtime_error("no result file");
         result = io::parse_json_capped(*text, 512);
     } catch (const std::exception&) {
-        return fail(run, "run failed: the runner exited 0 without a valid result JSON");
+        return fail(run, io::failure_message(io::FailureClass::run_failed, "the runner exited 0 without a valid result JSON"));
     }
     if (store_.finish_success(run.id, run.attempt, result.dump()))
         spdlog::info("job {} successful (Slurm job {})", run.id, run.slurm_id);
@@ -357,19 +359,19 @@ SlurmExecutor::Outcome SlurmExecutor::finish(Run& run, const SlurmJobState* entr
         if (state.empty()) return infrastructure_failure(run, slurm + " is no longer known to Slurm and left no exit code");
         if (state == "COMPLETED") return infrastructure_failure(run, slurm + " completed without writing its exit code");
         if (slurm_state_infrastructure(state)) return infrastructure_failure(run, slurm + " ended " + describe_slurm_state(state));
-        std::string message = "run failed: " + slurm + " ended " + describe_slurm_state(state);
+        std::string message = io::failure_message(io::FailureClass::run_failed, slurm + " ended " + describe_slurm_state(state));
         return fail(run, verdict.empty() ? message : message + "; last output: " + verdict);
     }
     const int code = std::atoi(exit->c_str());
     std::string message = verdict;
     if (code > 128) {
-        const std::string why = "run failed: runner killed by signal " + std::to_string(code - 128);
+        const std::string why = io::failure_message(io::FailureClass::run_failed, "runner killed by signal " + std::to_string(code - 128));
         message = message.empty() ? why : why + "; last output: " + message;
     } else if (message.empty()) {
-        message = "run failed: runner exit code " + std::to_string(code);
+        message = io::failure_message(io::FailureClass::run_failed, "runner exit code " + std::to_string(code));
     }
     if (!state.empty() && state != "FAILED" && state != "COMPLETED")
-        message = "run failed: " + slurm + " ended " + describe_slurm_state(state) + "; " + message;
+        message = io::failure_message(io::FailureClass::run_failed, slurm + " ended " + describe_slurm_state(state) + "; " + message);
     return fail(run, message);
 }
 
@@ -385,7 +387,7 @@ SlurmExecutor::Outcome SlurmExecutor::infrastructure_failure(Run& run, const std
         spdlog::warn("job {} requeued: {}{}", run.id, why, of);
         return Outcome::requeued;
     }
-    return fail(run, "run failed: " + why + of);
+    return fail(run, io::failure_message(io::FailureClass::run_failed, why + of));
 }
 
 void SlurmExecutor::update_progress(Run& run, const SlurmJobState& entry) {

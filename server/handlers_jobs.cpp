@@ -4,6 +4,7 @@
 
 #include <limits>
 
+#include "io/failure_class.h"
 #include "server/handlers.h"
 #include "server/ids.h"
 #include "server/router.h"
@@ -155,7 +156,7 @@ Response handle_job_results(const Services& s, const Call& c) {
             return raw_json_response(c, *text);
         }
         case JobStatus::failed: {
-            const bool input = rec->message.rfind("invalid input", 0) == 0;
+            const bool input = io::failure_class_of(rec->message) == io::FailureClass::invalid_input;
             return problem(c, input ? http::status::unprocessable_entity : http::status::internal_server_error,
                            problem_type::demcal("job-failed"), "Job failed", rec->message);
         }

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/failure_class.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -20,7 +22,7 @@ std::optional<ProgressLine> parse_progress_line(const std::string& line) {
 
 std::string explain_failure(const std::deque<std::string>& lines) {
     for (auto it = lines.rbegin(); it != lines.rend(); ++it)
-        if (it->rfind("invalid input:", 0) == 0 || it->rfind("run failed:", 0) == 0) return *it;
+        if (io::failure_class_of(*it)) return *it;
     return lines.empty() ? std::string() : lines.back();
 }
 

@@ -33,124 +33,148 @@ void Scheduler::resume_all() {
     }
 }
 
+namespace {
+
+// Why the parent fails, when one of its children failed or was dismissed.
+std::optional<std::string> broken_child(const std::vector<ChildResult>& kids) {
+    for (const auto& k : kids) {
+        const std::string which = "child " + std::to_string(k.child_index) + " (" + k.id + ")";
+        if (k.status == JobStatus::failed) return which + " failed: " + k.message;
+        if (k.status == JobStatus::dismissed) return which + " was dismissed";
+    }
+    return std::nullopt;
+}
+
+int percent_done(int done, int total) { return total > 0 ? std::min(99, done * 100 / total) : 0; }
+
+std::string children_message(int done, int total) {
+    return "children " + std::to_string(done) + "/" + std::to_string(total) + " done";
+}
+
+}  // namespace
+
+// The stages: check the parent and its children, collect the finished prefix, plan, then store
+// a partial result, finish the parent, or queue the next children.
 void Scheduler::advance(const std::string& parent_id) {
     std::lock_guard lock(mutex_);
-    auto parent = store_.get(parent_id);
-    const auto kids = store_.children(parent_id);
-    if (!parent || parent->status != JobStatus::running || !parent->composite) {
-        for (const auto& k : kids) cache_.erase(k.id);  // a dismissed parent: drop what was cached
-        return;
+    const auto parent = store_.get(parent_id);
+    Round round;
+    round.parent_id = parent_id;
+    round.kids = store_.children(parent_id);
+    if (!parent || parent->status != JobStatus::running || !parent->composite) return forget(round);  // dismissed
+    if (auto why = broken_child(round.kids)) {
+        forget(round);
+        return fail(parent_id, *why);
     }
+    collect_finished(round);
+    if (!make_plan(*parent, round)) return;
+    json child_jobs = json::array();  // row k of a sweep (entry k of a history) is child k
+    for (const auto& k : round.kids) child_jobs.push_back(k.id);
+    if (round.plan.partial.is_object()) round.plan.partial["child_jobs"] = child_jobs;
+    if (round.mid_batch) return store_partial(round);
+    if (round.plan.result) return succeed(*parent, round, std::move(child_jobs));
+    queue_next(round);
+}
 
-    auto forget_children = [&] {
-        for (const auto& k : kids) cache_.erase(k.id);
-    };
-    for (const auto& k : kids) {
-        if (k.status == JobStatus::failed) {
-            forget_children();
-            return fail(parent_id, "child " + std::to_string(k.child_index) + " (" + k.id + ") failed: " + k.message);
-        }
-        if (k.status == JobStatus::dismissed) {
-            forget_children();
-            return fail(parent_id, "child " + std::to_string(k.child_index) + " (" + k.id + ") was dismissed");
-        }
-    }
+void Scheduler::forget(const Round& round) {
+    for (const auto& k : round.kids) cache_.erase(k.id);
+}
+
+// The results of the consecutive finished children from index 0 (the order plan() asked for).
+void Scheduler::collect_finished(Round& round) {
     std::size_t outstanding = 0;
-    for (const auto& k : kids) outstanding += is_final(k.status) ? 0 : 1;
-
-    std::vector<json> results;
-    for (const auto& k : kids) {
+    for (const auto& k : round.kids) outstanding += is_final(k.status) ? 0 : 1;
+    for (const auto& k : round.kids) {
         if (k.status != JobStatus::successful) break;
         auto r = child_result(k.id);
         if (!r) break;
-        results.push_back(*r);
+        round.results.push_back(*r);
     }
+    round.total = static_cast<int>(round.kids.size());
+    round.done = static_cast<int>(round.kids.size() - outstanding);
+    round.mid_batch = outstanding > 0 || round.results.size() < round.kids.size();
+}
 
-    const int done = static_cast<int>(kids.size() - outstanding);
-    const int total = static_cast<int>(kids.size());
-    auto progress_of = [](int d, int t) { return t > 0 ? std::min(99, d * 100 / t) : 0; };
-    const bool mid_batch = outstanding > 0 || results.size() < kids.size();
-
-    io::Plan plan;
-    json params;
+// io::plan() over the finished prefix. False when the round ends here: a plan() that refuses a
+// mid-batch prefix (it answers only at batch boundaries) only refreshes the progress; at a
+// boundary the parent fails.
+bool Scheduler::make_plan(const JobRecord& parent, Round& round) {
     try {
-        params = json::parse(parent->inputs);
-        plan = io::plan(parent->process_id, params, results);
+        round.params = json::parse(parent.inputs);
+        round.plan = io::plan(parent.process_id, round.params, round.results);
+        return true;
     } catch (const std::exception& e) {
-        if (mid_batch) {
-            // Only a refresh of the partial result: a plan() that answers only at batch
-            // boundaries may refuse a prefix; the batch's end decides.
-            spdlog::debug("job {}: no partial result for {} of {} children: {}", parent_id, results.size(),
-                          kids.size(), e.what());
-            store_.composite_step(parent_id, {}, std::nullopt, progress_of(done, total),
-                                  "children " + std::to_string(done) + "/" + std::to_string(total) + " done");
-            return;
+        if (round.mid_batch) {
+            spdlog::debug("job {}: no partial result for {} of {} children: {}", round.parent_id,
+                          round.results.size(), round.kids.size(), e.what());
+            store_.composite_step(round.parent_id, {}, std::nullopt, percent_done(round.done, round.total),
+                                  children_message(round.done, round.total));
+            return false;
         }
-        forget_children();
-        return fail(parent_id, std::string("planning failed: ") + e.what());
+        forget(round);
+        fail(round.parent_id, std::string("planning failed: ") + e.what());
+        return false;
     }
-    // The child jobs in plan order: row k of a sweep (entry k of a calibration's history) is
-    // child k, so a client can show which job measured which row.
-    json child_jobs = json::array();
-    for (const auto& k : kids) child_jobs.push_back(k.id);
-    if (plan.partial.is_object()) plan.partial["child_jobs"] = child_jobs;
-    auto partial = plan.partial.is_null() ? std::optional<std::string>() : std::optional<std::string>(plan.partial.dump());
+}
 
-    if (mid_batch) {
-        store_.composite_step(parent_id, {}, partial, progress_of(done, total),
-                              "children " + std::to_string(done) + "/" + std::to_string(total) + " done");
-        return;
-    }
-    if (plan.result) {
-        forget_children();
-        // The same provenance a demcal-run result carries, so a sweep run on the server can be
-        // reproduced from its result alone; its cost is spread over children on the pool, so
-        // it states the children and the start instead of threads and one wall time.
-        json result = *plan.result;
-        result["child_jobs"] = std::move(child_jobs);
-        io::add_unusual_warnings(parent->process_id, params, result);
-        json prov = io::provenance(parent->process_id, io::resolved_params(parent->process_id, params), 0, 0.0);
-        prov.erase("threads");
-        prov.erase("wall_time_s");
-        prov["children"] = total;
-        prov["started"] = parent->started ? json(*parent->started) : json();
-        prov["finished"] = io::utc_now();
-        prov["job_id"] = parent_id;
-        result["provenance"] = std::move(prov);
-        if (store_.composite_success(parent_id, result.dump()))
-            spdlog::info("job {} successful ({} children)", parent_id, total);
-        return;
-    }
-    if (plan.next.empty()) {
-        forget_children();
-        return fail(parent_id, "planning failed: the plan named neither children nor a result");
+std::optional<std::string> Scheduler::Round::partial_text() const {
+    return plan.partial.is_null() ? std::nullopt : std::optional<std::string>(plan.partial.dump());
+}
+
+void Scheduler::store_partial(const Round& round) {
+    store_.composite_step(round.parent_id, {}, round.partial_text(), percent_done(round.done, round.total),
+                          children_message(round.done, round.total));
+}
+
+// The final result, with the same provenance a demcal-run result carries (so a sweep run on the
+// server can be reproduced from its result alone); its cost is spread over children on the
+// pool, so it states the children, the job and its start and end instead of threads and one
+// wall time.
+void Scheduler::succeed(const JobRecord& parent, Round& round, json child_jobs) {
+    forget(round);
+    json result = *round.plan.result;
+    result["child_jobs"] = std::move(child_jobs);
+    io::add_unusual_warnings(parent.process_id, round.params, result);
+    json prov = io::provenance(parent.process_id, io::resolved_params(parent.process_id, round.params), 0, 0.0);
+    prov.erase("threads");
+    prov.erase("wall_time_s");
+    prov["children"] = round.total;
+    prov["started"] = parent.started ? json(*parent.started) : json();
+    prov["finished"] = io::utc_now();
+    prov["job_id"] = parent.id;
+    result["provenance"] = std::move(prov);
+    if (store_.composite_success(parent.id, result.dump()))
+        spdlog::info("job {} successful ({} children)", parent.id, round.total);
+}
+
+// plan.next as new children (child_index continuing), in the transaction that stores the
+// partial result; a child that is not a valid leaf job fails the parent.
+void Scheduler::queue_next(Round& round) {
+    if (round.plan.next.empty()) {
+        forget(round);
+        return fail(round.parent_id, "planning failed: the plan named neither children nor a result");
     }
     std::vector<NewJob> next;
-    for (std::size_t i = 0; i < plan.next.size(); ++i) {
-        const json& n = plan.next[i];
+    for (std::size_t i = 0; i < round.plan.next.size(); ++i) {
+        const int index = round.total + static_cast<int>(i);
         try {
-            io::Job job = io::job_from_json(n);
-            const io::SceneInfo* info = io::find_scene(job.scene);
-            if (info->composite) throw InputError("/scene", "a composite cannot be the child of a composite");
+            io::Job job = io::job_from_json(round.plan.next[i]);
+            if (io::find_scene(job.scene)->composite)
+                throw InputError("/scene", "a composite cannot be the child of a composite");
             auto errors = io::validate(job.scene, job.params);
             if (!errors.empty()) throw InputError(errors.front().pointer, errors.front().message);
-            NewJob child;
-            child.process_id = job.scene;
-            child.inputs = job.params.dump();
-            child.cost = io::estimate_cost(job.scene, job.params);
-            child.parent_id = parent_id;
-            child.child_index = total + static_cast<int>(i);
-            next.push_back(std::move(child));
+            next.push_back({job.scene, job.params.dump(), false, io::estimate_cost(job.scene, job.params),
+                            round.parent_id, index});
         } catch (const std::exception& e) {
-            forget_children();
-            return fail(parent_id, "planning failed: child " + std::to_string(total + static_cast<int>(i)) +
-                                       " is not a valid job: " + e.what());
+            forget(round);
+            return fail(round.parent_id, "planning failed: child " + std::to_string(index) +
+                                             " is not a valid job: " + e.what());
         }
     }
-    const int new_total = total + static_cast<int>(next.size());
-    if (store_.composite_step(parent_id, next, partial, progress_of(done, new_total),
-                              "children " + std::to_string(done) + "/" + std::to_string(new_total) + " done")) {
-        spdlog::info("job {}: queued {} child job(s) ({} in all)", parent_id, next.size(), new_total);
+    const int new_total = round.total + static_cast<int>(next.size());
+    if (store_.composite_step(round.parent_id, next, round.partial_text(), percent_done(round.done, new_total),
+                              children_message(round.done, new_total))) {
+        spdlog::info("job {}: queued {} child job(s) ({} in all)", round.parent_id, next.size(), new_total);
         control_.notify_work();
     }
 }

@@ -26,9 +26,11 @@
 
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <unordered_map>
 
+#include "io/scene_registry.h"
 #include "server/job_control.h"
 #include "server/job_store.h"
 
@@ -43,6 +45,23 @@ public:
     void resume_all();
 
 private:
+    // One advance(): the parent's children and what planning made of them.
+    struct Round {
+        std::string parent_id;
+        std::vector<ChildResult> kids;         // in child_index order
+        std::vector<nlohmann::json> results;   // the finished prefix's results
+        int total = 0, done = 0;               // children created / final
+        bool mid_batch = false;                // children outstanding, or a gap in the prefix
+        nlohmann::json params;                 // the parent's inputs
+        io::Plan plan;
+        std::optional<std::string> partial_text() const;
+    };
+    void forget(const Round& round);  // drops the children's cached results
+    void collect_finished(Round& round);
+    bool make_plan(const JobRecord& parent, Round& round);
+    void store_partial(const Round& round);
+    void succeed(const JobRecord& parent, Round& round, nlohmann::json child_jobs);
+    void queue_next(Round& round);
     void fail(const std::string& parent_id, const std::string& message);
     std::shared_ptr<const nlohmann::json> child_result(const std::string& child_id);
 

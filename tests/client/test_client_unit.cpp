@@ -128,3 +128,12 @@ TEST(CliOutput, KeyResultsAndWarnings) {
     EXPECT_EQ(result_warnings(ucs), (std::vector<std::string>{"UNUSUAL INPUT (run with allow_unusual): emod",
                                                              "specimen: porosity 0.2 differs"}));
 }
+
+TEST(CliOutput, JobStatesRoundTripAndUnknownIsNotFinal) {
+    for (const char* s : {"accepted", "running", "successful", "failed", "dismissed"})
+        EXPECT_STREQ(to_string(parse_job_state(s)), s);
+    EXPECT_EQ(parse_job_state("succeeded"), JobState::unknown);
+    EXPECT_TRUE(is_final_status("dismissed"));
+    EXPECT_FALSE(is_final_status("running"));
+    EXPECT_FALSE(is_final_status("nonsense"));
+}

@@ -7,7 +7,9 @@
 #include <set>
 #include <thread>
 
+#include "io/failure_class.h"
 #include "server/job_store.h"
+#include "server/run_output.h"
 #include "server/sqlite.h"
 #include "tests/server/server_process.h"
 
@@ -238,4 +240,24 @@ TEST_F(StoreTest, RequeuedJobRetriesBehindFreshJobs) {
     ASSERT_TRUE(again);
     EXPECT_EQ(again->id, a);
     EXPECT_EQ(again->attempt, 2);
+}
+
+// Issue 16: job statuses and failure classes are enums with one table each; the spelling is
+// the stored and served one (OGC API - Processes 1.0; the runner's "<class>: " prefixes).
+TEST(StatusTables, RoundTripWithTheStoredSpelling) {
+    const std::vector<std::string> ogc = {"accepted", "running", "successful", "failed", "dismissed"};
+    for (std::size_t k = 0; k < ogc.size(); ++k) {
+        const auto s = static_cast<JobStatus>(k);
+        EXPECT_EQ(std::string(to_string(s)), ogc[k]);
+        EXPECT_EQ(parse_status(ogc[k]), s);
+    }
+    EXPECT_FALSE(parse_status("succeeded"));
+    using demcal::io::FailureClass;
+    for (FailureClass c : {FailureClass::invalid_input, FailureClass::run_failed, FailureClass::server_error})
+        EXPECT_EQ(demcal::io::failure_class_of(demcal::io::failure_message(c, "why")), c);
+    EXPECT_EQ(demcal::io::failure_message(FailureClass::invalid_input, "/x: bad"), "invalid input: /x: bad");
+    EXPECT_EQ(demcal::io::failure_message(FailureClass::run_failed, "boom"), "run failed: boom");
+    EXPECT_FALSE(demcal::io::failure_class_of("invalid inputs everywhere"));
+    EXPECT_EQ(explain_failure({"run failed: the verdict", "a later free-text line"}), "run failed: the verdict");
+    EXPECT_EQ(explain_failure({"only free text"}), "only free text");
 }
