@@ -256,7 +256,10 @@ paths:
         same job. Before the end: 404 result-not-ready, except `?partial=true` on a running sweep
         or calibration, which returns the results so far (header `Demcal-Partial: true`). A
         failed job answers with a problem document carrying the run's message (422 when the
-        runner rejected the inputs, 500 otherwise); a dismissed job answers 410.
+        runner rejected the inputs, 500 otherwise); a dismissed job answers 410, except a
+        dismissed sweep or calibration whose children had finished some runs: it answers 200 with
+        the partial result (its rows or history so far) plus `"status": "cancelled"` and
+        `"partial": true` (header `Demcal-Partial: true`).
 
         CSV (`?f=csv`, or `Accept: text/csv` before application/json): one tabular part of the
         result as RFC 4180 CSV with a header row — `part=` names it (list them with
@@ -283,7 +286,7 @@ paths:
           description: The result document (or one part as CSV).
           headers:
             Demcal-Partial:
-              description: '`true` when this is a partial result of a running composite job.'
+              description: '`true` when this is a partial result of a running (or dismissed) composite job.'
               schema: {type: string}
           content:
             application/json:
@@ -713,7 +716,10 @@ components:
             The scene's parameters (see GET /processes/{processID}). Every scene but custom also
             takes model_from: the id of a successful calibrate_static job (or its "parameters"
             object), whose static micro-parameters the scene then uses where the inputs do not
-            name them.
+            name them, and allow_unusual (boolean, default false): without it a modulus below
+            1e6 Pa, a strength below 1e4 Pa, emod and pb_emod more than 1e3 x apart or a confining
+            stress above 1e-3 x emod is a 422 naming the field and the likely unit; with it the job
+            runs and its result lists the findings in unusual_inputs and first in warnings.
           additionalProperties: true
         outputs:
           type: object
@@ -771,8 +777,30 @@ components:
           items: {$ref: '#/components/schemas/Link'}
     Result:
       type: object
-      description: The scene's result document, as printed by demcal-run (with a provenance object).
+      description: >-
+        The scene's result document, as printed by demcal-run (with a provenance object). Shared
+        keys: warnings (the scene's; with allow_unusual the UNUSUAL INPUT findings first),
+        unusual_inputs, specimen_warnings (genesis's about the packing used, once), and for a
+        sweep or calibration run on the server child_jobs (the children's ids in plan order: row
+        k of a sweep, entry k of a calibration's history). A calibration that did not converge has
+        beta_n and eta_achieved null and best_beta_n, best_eta for the closest run.
       additionalProperties: true
+      properties:
+        warnings: {type: array, items: {type: string}}
+        specimen_warnings: {type: array, items: {type: string}}
+        unusual_inputs:
+          type: array
+          items: {$ref: '#/components/schemas/FieldError'}
+        child_jobs: {type: array, items: {type: string}}
+        provenance:
+          type: object
+          additionalProperties: true
+          properties:
+            job_id: {type: string}
+            host: {type: string}
+            started: {type: string, format: date-time}
+            finished: {type: string, format: date-time}
+            specimen_cache_key: {type: string}
     FieldError:
       type: object
       required: [pointer, message]

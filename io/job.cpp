@@ -173,7 +173,7 @@ std::optional<std::string> first_non_finite(const nlohmann::json& v) {
 
 void require_finite_result(const nlohmann::json& result, std::string_view scene) {
     if (auto p = first_non_finite(result))
-        throw RunError("run failed: the " + std::string(scene) + " result holds a non-finite number at " + *p +
+        throw RunError("the " + std::string(scene) + " result holds a non-finite number at " + *p +
                        ": the run blew up (likely an implausible input: a modulus, density, velocity or "
                        "timestep far from rock's; see the warnings and the process description's ranges)");
 }
@@ -186,6 +186,7 @@ nlohmann::json run_job(const Job& job, const RunContext& ctx) {
     nlohmann::json result = run_scene(job.scene, job.params, ctx);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     require_finite_result(result, job.scene);
+    add_unusual_warnings(job.scene, job.params, result);
     nlohmann::json prov = provenance(job.scene, resolved_params(job.scene, job.params), ctx.threads, wall);
     prov["started"] = started;
     prov["finished"] = utc_now();

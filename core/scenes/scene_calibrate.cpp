@@ -63,8 +63,12 @@ CalibratePlan finished(CalibrateResult r, const CalibrateDef& d, const std::stri
                        const std::string& reason, const WavePoint& best) {
     r.status = status;
     r.reason = reason;
-    r.beta_n = best.dp_nratio;
-    r.eta_achieved = eta_of(d, best);
+    r.best_beta_n = best.dp_nratio;
+    r.best_eta = eta_of(d, best);
+    if (status == "converged") {  // otherwise no number passes for an answer
+        r.beta_n = best.dp_nratio;
+        r.eta_achieved = eta_of(d, best);
+    }
     return {std::nullopt, std::move(r)};
 }
 
@@ -132,8 +136,8 @@ CalibratePlan calibrate_step(const CalibrateDef& d, const std::vector<WavePoint>
         if (std::abs(eta_of(d, p) - r.eta_target_model) < std::abs(eta_of(d, *best) - r.eta_target_model)) best = &p;
     switch (solver.status()) {
         case SolverStatus::running: {
-            r.beta_n = best->dp_nratio;
-            r.eta_achieved = eta_of(d, *best);
+            r.best_beta_n = best->dp_nratio;
+            r.best_eta = eta_of(d, *best);
             return {next_run(d, zero, *solver.next_x()), std::move(r)};
         }
         case SolverStatus::converged:

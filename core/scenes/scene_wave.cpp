@@ -42,6 +42,7 @@ struct WaveModel {
     double width = 0.0;               // [m] across the propagation direction (a chain: one disk)
     double area = 0.0;                // [m^2] model area for the bulk density
     double genesis_wall_s = 0.0;      // [s] spent generating the packing (0: cached)
+    std::vector<std::string> specimen_warnings;  // genesis's about the packing (none for a chain)
 };
 
 WaveModel build_chain(const WaveDef& d) {
@@ -49,7 +50,7 @@ WaveModel build_chain(const WaveDef& d) {
     s.model = d.specimen.model;
     s.timestep = d.timestep;
     s.timestep_safety = d.timestep_safety;
-    WaveModel m{World(s), {}, {}, 0.0, 0.0, 0.0, d.specimen.d_max, 0.0, 0.0};
+    WaveModel m{World(s), {}, {}, 0.0, 0.0, 0.0, d.specimen.d_max, 0.0, 0.0, {}};
     const double r = 0.5 * d.specimen.d_max;
     const auto n = static_cast<std::size_t>(std::llround(d.specimen.height / d.specimen.d_max));
     Bodies& b = m.world.bodies();
@@ -76,8 +77,9 @@ WaveModel build_packing(const WaveDef& d, const RunContext& ctx) {
     s.timestep_safety = d.timestep_safety;
     if (sd.periodic_x) s.periodic_x = std::make_pair(spec.box_x_min, spec.box_x_max);
     WaveModel m{world_from_specimen(spec, s), {}, {}, spec.box_x_min, spec.box_x_max, 0.0,
-                spec.box_x_max - spec.box_x_min, 0.0, ts.wall_time_s};
+                spec.box_x_max - spec.box_x_min, 0.0, ts.wall_time_s, {}};
     m.world.set_model(d.specimen.model);  // mix the dashpots in, keeping bonds and forces
+    m.specimen_warnings = specimen_warnings(sd, spec.stats);
     const Bodies& b = m.world.bodies();
     double lo = 1e300, hi = -1e300;
     for (std::size_t i = 0; i < b.size(); ++i) {
@@ -380,6 +382,7 @@ void settle(const WaveDef& d, WaveModel& m, TimeFunction pulse, Dof source_dof, 
         b.fixed[i] |= dof_y;
         b.vy[i] = 0.0;
     }
+    w.set_stage("settle");
     w.run(steps, ctx);
     for (std::size_t i = 0; i < b.size(); ++i) {
         b.local_damping[i] = 0.0;
@@ -513,6 +516,7 @@ void run_with_probes(const WaveDef& d, WaveModel& m, Gauges& g, const RunPlan& p
     // returns (2 L / C), the velocity source's force over its velocity is the impedance rho C W.
     double f_src0 = 0.0;
     for (auto i : m.source) f_src0 += b.fy[i];
+    w.set_stage("wave");
     for (std::uint64_t s = 0; s < p.steps; ++s) {
         if ((s & 255u) == 0) {
             if (ctx.cancelled()) throw Cancelled();
@@ -560,6 +564,7 @@ WaveResult run_wave_pass(const WaveDef& d, const RunContext& ctx, Pass pass) {
     res.dp_sratio = d.specimen.model.linear.dp_sratio;
     res.particles = w.bodies().size();
     res.genesis_wall_s = m.genesis_wall_s;
+    res.specimen_warnings = m.specimen_warnings;
     // the physical bulk density; the waves feel the inertial one (density_scale times it)
     res.bulk_density = total_mass(w.bodies()) / m.area / d.density_scale;
 

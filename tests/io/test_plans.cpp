@@ -54,6 +54,38 @@ TEST(CalibratePlan, AsksForBetaZeroFirstAndOneRunAtATime) {
     EXPECT_EQ(p.partial["status"], "running");
 }
 
+// Issue 15: a calibration without an answer carries no beta_n that looks like one: beta_n and
+// eta_achieved are null, best_beta_n and best_eta say what came closest.
+TEST(CalibratePlan, UnreachableAndExhaustedCarryNoBetaButTheBestPoint) {
+    // eta_0 = 0.01 above the target: unreachable after the beta_n = 0 run.
+    demcal::io::Plan p = demcal::io::plan("calibrate", {{"fidelity", "fast"}, {"eta_target", 0.005}},
+                                          {fake_wave(0.0, 0.01)});
+    ASSERT_TRUE(p.result.has_value());
+    EXPECT_EQ((*p.result)["status"], "unreachable");
+    EXPECT_TRUE((*p.result)["beta_n"].is_null()) << p.result->dump();
+    EXPECT_TRUE((*p.result)["eta_achieved"].is_null());
+    EXPECT_EQ((*p.result)["best_beta_n"], 0.0);
+    EXPECT_EQ((*p.result)["best_eta"], 0.01);
+    // Two runs allowed, the second misses the target: exhausted, the closer run is the best.
+    const json two = {{"fidelity", "fast"}, {"eta_target", 0.03}, {"max_runs", 2}};
+    p = demcal::io::plan("calibrate", two, {fake_wave(0.0, 0.01)});
+    ASSERT_EQ(p.next.size(), 1u);
+    EXPECT_TRUE(p.partial["beta_n"].is_null());  // running: no answer yet either
+    const double beta = p.next[0]["params"]["dp_nratio"];
+    p = demcal::io::plan("calibrate", two, {fake_wave(0.0, 0.01), fake_wave(beta, 0.02)});
+    ASSERT_TRUE(p.result.has_value());
+    EXPECT_EQ((*p.result)["status"], "exhausted");
+    EXPECT_TRUE((*p.result)["beta_n"].is_null()) << p.result->dump();
+    EXPECT_EQ((*p.result)["best_beta_n"], beta);
+    EXPECT_EQ((*p.result)["best_eta"], 0.02);
+    // Converged: beta_n is the answer.
+    p = demcal::io::plan("calibrate", {{"fidelity", "fast"}, {"eta_target", 0.01}}, {fake_wave(0.0, 0.01)});
+    ASSERT_TRUE(p.result.has_value());
+    EXPECT_EQ((*p.result)["status"], "converged");
+    EXPECT_EQ((*p.result)["beta_n"], 0.0);
+    EXPECT_EQ((*p.result)["eta_achieved"], 0.01);
+}
+
 namespace {
 
 json fake_ucs(double ucs, double e, double nu) {
@@ -128,6 +160,28 @@ TEST(ModelFrom, TheCalibratedParametersBecomeTheScenesUnlessNamed) {
     const auto e2 = demcal::io::validate("ucs", {{"model_from", {{"emod", "x"}}}});
     ASSERT_FALSE(e2.empty());
     EXPECT_EQ(e2.front().pointer, "/model_from/emod");
+}
+
+// Issue 15: the genesis warnings about a specimen come once, under specimen_warnings: a static
+// test's from the stats it reports (not mixed into its own warnings), a composite's once for all
+// its children.
+TEST(SpecimenWarnings, OnceUnderTheirOwnKey) {
+    json ucs = {{"scene", "ucs"}, {"warnings", {"the scene's own"}},
+                {"specimen", {{"particles", 1000}, {"porosity", 0.30}, {"floaters", 50}}}};
+    demcal::io::add_specimen_warnings("ucs", {{"fidelity", "fast"}}, ucs);
+    ASSERT_EQ(ucs["specimen_warnings"].size(), 2u) << ucs.dump();  // porosity off the target, 5 % floaters
+    EXPECT_NE(ucs["specimen_warnings"][0].get<std::string>().find("porosity 0.3 differs"), std::string::npos);
+    EXPECT_EQ(ucs["warnings"], json({"the scene's own"}));
+    json fine = {{"specimen", {{"particles", 1000}, {"porosity", 0.16}, {"floaters", 0}}}};
+    demcal::io::add_specimen_warnings("ucs", {{"fidelity", "fast"}, {"porosity", 0.16}}, fine);
+    EXPECT_TRUE(fine["specimen_warnings"].empty());
+    // A sweep's children share the specimen: its result says so once.
+    json w0 = fake_wave(0.0, 0.01), w1 = fake_wave(0.2, 0.02);
+    w0["specimen_warnings"] = w1["specimen_warnings"] = {"porosity 0.2 differs from the target"};
+    const json params = {{"fidelity", "fast"}, {"dp_nratio_values", {0.2}}};
+    const demcal::io::Plan p = demcal::io::plan("sweep", params, {w0, w1});
+    ASSERT_TRUE(p.result.has_value());
+    EXPECT_EQ((*p.result)["specimen_warnings"], json({"porosity 0.2 differs from the target"}));
 }
 
 // Issue 11, Table 3.2: phi above its target on tension-governed bonds. With fric and the
