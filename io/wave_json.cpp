@@ -478,7 +478,7 @@ json describe_calibrate() {
 json calibrate_result_to_json(const CalibrateResult& r) {
     json h = json::array();
     for (const auto& s : r.history) h.push_back({{"dp_nratio", s.dp_nratio}, {"eta", s.eta}});
-    return {{"scene", "calibrate"}, {"status", r.status}, {"reason", r.reason},
+    return {{"scene", "calibrate"}, {"status", to_string(r.status)}, {"reason", r.reason},
             {"beta_n", opt(r.beta_n)}, {"eta_target", r.eta_target}, {"eta_target_model", r.eta_target_model},
             {"eta_achieved", opt(r.eta_achieved)}, {"best_beta_n", opt(r.best_beta_n)}, {"best_eta", opt(r.best_eta)},
             {"eta0", opt(r.eta0)},

@@ -109,6 +109,10 @@ std::unique_ptr<Executor> make_executor(const ServerOptions& opt, JobStore& stor
 
 }  // namespace
 
+// One function on purpose (about 100 lines): the server's objects are declared in the order
+// they must be destroyed in reverse (store, executor, router, handler pool, HttpContext before
+// the io_context whose sessions touch it, listener), and the shutdown sequence below relies on
+// that order; split into helpers, the lifetimes would be spread over several scopes.
 int run_server(ServerOptions opt) {
     std::signal(SIGPIPE, SIG_IGN);
     // Blocked before any thread starts, so every thread inherits the mask; one thread takes

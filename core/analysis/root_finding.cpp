@@ -219,84 +219,101 @@ void BracketingSolver::plan_bracket_step() {
     next_ = x;
 }
 
+// The search before a bracket exists, in three stages: which way |f| falls (search_direction),
+// then a step without a known direction (plan_undirected_step) or towards the root
+// (plan_directed_step). Every evaluation so far has the sign of the best one, else a bracket
+// would exist.
 void BracketingSolver::plan_search_step() {
     const SolverEvaluation b = *best();
-    const int s = sign_of(b.f);  // every evaluation has this sign, else a bracket would exist
+    const int s = sign_of(b.f);
+    const SearchDirection dir = search_direction(b, s);
     const bool hinted = def_.monotonicity != Monotonicity::unknown;
 
-    // Direction in which |f| falls: +1 towards x_max, -1 towards x_min, 0 unknown.
-    int d = 0;
-    double slope = 0.0;
-    const SolverEvaluation* nearest = nullptr;
-    for (const SolverEvaluation& e : history_) {
-        if (e.x != b.x && (!nearest || std::abs(e.x - b.x) < std::abs(nearest->x - b.x))) {
-            nearest = &e;
-        }
-    }
-    if (nearest) slope = (b.f - nearest->f) / (b.x - nearest->x);
-    if (hinted) {
-        d = def_.monotonicity == Monotonicity::increasing ? -s : s;
-    } else if (nearest && slope != 0.0 && std::isfinite(slope)) {
-        d = -s * sign_of(slope);
-    }
-
-    const auto limit_in = [&](int dir) { return dir > 0 ? def_.x_max : def_.x_min; };
-    const auto side_name = [](int dir) { return dir > 0 ? "x_max" : "x_min"; };
-
     // A monotone f whose root lies beyond an evaluated limit: nothing more to try.
-    if (hinted && b.x == limit_in(d)) {
+    if (hinted && b.x == limit_in(dir.d)) {
         finish(SolverStatus::unreachable,
-               "f = " + num(b.f) + " at " + side_name(d) + " = " + num(b.x) +
-                   " and f is declared monotone: the root lies beyond " + side_name(d));
+               "f = " + num(b.f) + " at " + side_name(dir.d) + " = " + num(b.x) +
+                   " and f is declared monotone: the root lies beyond " + side_name(dir.d));
         return;
     }
     // The first guess, unless a monotonicity hint already shows the root is on its far side.
-    if (!evaluated(def_.first_guess) && (!hinted || d * (def_.first_guess - b.x) > 0.0)) {
+    if (!evaluated(def_.first_guess) && (!hinted || dir.d * (def_.first_guess - b.x) > 0.0)) {
         next_ = def_.first_guess;
         return;
     }
+    if (dir.d == 0) {
+        plan_undirected_step(b, s);
+    } else {
+        plan_directed_step(b, s, dir);
+    }
+}
 
-    const auto both_limits_same_sign = [&]() {
-        finish(SolverStatus::unreachable,
-               "f has the same sign at both limits (f(x_min = " + num(def_.x_min) +
-                   ") and f(x_max = " + num(def_.x_max) + ") are both " +
-                   (s > 0 ? "positive" : "negative") + "): no root is bracketed in [x_min, x_max]");
-    };
-
-    if (d == 0) {
-        // No usable slope: step beyond the outermost evaluation on the wider side first.
-        double x_lo = b.x, x_hi = b.x;
-        for (const SolverEvaluation& e : history_) {
-            x_lo = std::min(x_lo, e.x);
-            x_hi = std::max(x_hi, e.x);
+// Direction in which |f| falls: +1 towards x_max, -1 towards x_min, 0 unknown; from the
+// monotonicity hint, else from the secant slope to the evaluation nearest the best one.
+BracketingSolver::SearchDirection BracketingSolver::search_direction(const SolverEvaluation& b, int s) const {
+    SearchDirection dir;
+    for (const SolverEvaluation& e : history_) {
+        if (e.x != b.x && (!dir.nearest || std::abs(e.x - b.x) < std::abs(dir.nearest->x - b.x))) {
+            dir.nearest = &e;
         }
-        const int first_dir = (def_.x_max - b.x >= b.x - def_.x_min) ? 1 : -1;
-        for (int dir : {first_dir, -first_dir}) {
-            const double edge = dir > 0 ? x_hi : x_lo;
-            if (edge == limit_in(dir)) continue;
-            if (def_.bracket_hint) {
-                const double end = dir > 0 ? def_.bracket_hint->second : def_.bracket_hint->first;
-                if (dir * (end - edge) > 0.0 && !evaluated(end)) {
-                    next_ = end;
-                    return;
-                }
+    }
+    if (dir.nearest) dir.slope = (b.f - dir.nearest->f) / (b.x - dir.nearest->x);
+    if (def_.monotonicity != Monotonicity::unknown) {
+        dir.d = def_.monotonicity == Monotonicity::increasing ? -s : s;
+    } else if (dir.has_slope()) {
+        dir.d = -s * sign_of(dir.slope);
+    }
+    return dir;
+}
+
+double BracketingSolver::limit_in(int dir) const { return dir > 0 ? def_.x_max : def_.x_min; }
+
+const char* BracketingSolver::side_name(int dir) { return dir > 0 ? "x_max" : "x_min"; }
+
+void BracketingSolver::finish_same_sign_at_both_limits(int s) {
+    finish(SolverStatus::unreachable,
+           "f has the same sign at both limits (f(x_min = " + num(def_.x_min) + ") and f(x_max = " +
+               num(def_.x_max) + ") are both " + (s > 0 ? "positive" : "negative") +
+               "): no root is bracketed in [x_min, x_max]");
+}
+
+// No usable slope: step beyond the outermost evaluation on the wider side first.
+void BracketingSolver::plan_undirected_step(const SolverEvaluation& b, int s) {
+    double x_lo = b.x, x_hi = b.x;
+    for (const SolverEvaluation& e : history_) {
+        x_lo = std::min(x_lo, e.x);
+        x_hi = std::max(x_hi, e.x);
+    }
+    const int first_dir = (def_.x_max - b.x >= b.x - def_.x_min) ? 1 : -1;
+    for (int dir : {first_dir, -first_dir}) {
+        const double edge = dir > 0 ? x_hi : x_lo;
+        if (edge == limit_in(dir)) continue;
+        if (def_.bracket_hint) {
+            const double end = dir > 0 ? def_.bracket_hint->second : def_.bracket_hint->first;
+            if (dir * (end - edge) > 0.0 && !evaluated(end)) {
+                next_ = end;
+                return;
             }
-            const double step = std::max(step_limit_, min_separation(edge));
-            next_ = std::clamp(edge + dir * step, def_.x_min, def_.x_max);
-            step_limit_ *= def_.expansion_factor;
-            return;
         }
-        both_limits_same_sign();
+        const double step = std::max(step_limit_, min_separation(edge));
+        next_ = std::clamp(edge + dir * step, def_.x_min, def_.x_max);
+        step_limit_ *= def_.expansion_factor;
         return;
     }
+    finish_same_sign_at_both_limits(s);
+}
 
+// A known direction: the other limit once if the slope points beyond this one, a local minimum
+// of |f| if an evaluation already lies that way, else a (growing) secant step towards the root.
+void BracketingSolver::plan_directed_step(const SolverEvaluation& b, int s, const SearchDirection& dir) {
+    const int d = dir.d;
     if (b.x == limit_in(d)) {
         // No hint: the slope says the root is beyond this limit; check the other limit once.
         if (!evaluated(limit_in(-d))) {
             next_ = limit_in(-d);
             return;
         }
-        both_limits_same_sign();
+        finish_same_sign_at_both_limits(s);
         return;
     }
     for (const SolverEvaluation& e : history_) {
@@ -317,8 +334,8 @@ void BracketingSolver::plan_search_step() {
         }
     }
     double step = step_limit_;
-    if (nearest && slope != 0.0 && std::isfinite(slope)) {
-        const double secant = -b.f / slope;  // signed distance to the secant root
+    if (dir.has_slope()) {
+        const double secant = -b.f / dir.slope;  // signed distance to the secant root
         if (d * secant > 0.0) {
             // Secant steps that keep landing short of the root (a flat or multiple root, a convex
             // approach) get a geometrically growing overshoot from the third one on, so that the

@@ -27,6 +27,7 @@
 // outside, and it gains little over Anderson–Björck on the smooth, monotone eta(beta_n) of a
 // calibration. A callback-style solver: the caller cannot block on a remote run inside a callback.
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <utility>
@@ -96,6 +97,19 @@ class BracketingSolver {
     void plan();
     void plan_bracket_step();
     void plan_search_step();
+    // The search's stages (plan_search_step).
+    struct SearchDirection {
+        int d = 0;                                   // +1 towards x_max, -1 towards x_min, 0 unknown
+        double slope = 0.0;                          // secant slope from the nearest evaluation
+        const SolverEvaluation* nearest = nullptr;  // the evaluation nearest the best one
+        bool has_slope() const { return nearest && slope != 0.0 && std::isfinite(slope); }
+    };
+    SearchDirection search_direction(const SolverEvaluation& b, int s) const;
+    void plan_undirected_step(const SolverEvaluation& b, int s);
+    void plan_directed_step(const SolverEvaluation& b, int s, const SearchDirection& dir);
+    void finish_same_sign_at_both_limits(int s);
+    double limit_in(int dir) const;
+    static const char* side_name(int dir);
     void finish(SolverStatus status, std::string reason);
     bool evaluated(double x) const;
     double min_separation(double x) const;

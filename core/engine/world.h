@@ -154,7 +154,8 @@ public:
     double time() const { return time_; }
     std::uint64_t step_count() const { return steps_; }
     double timestep() const { return dt_; }
-    // Stable timestep estimate without the safety factor [s], and the dashpot ratio that sets it.
+    // Stable timestep estimate without the safety factor [s]: the stiffest closed contact or bond
+    // (every contact within the margin counted closed), inflated for its dashpot (README physics notes).
     double critical_timestep() const { return dt_critical_; }
     // Ball-ball contacts (compact layout; config(k) / state(k) give the exchange form).
     const ContactStore& contacts() const { return contacts_; }

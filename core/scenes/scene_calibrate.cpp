@@ -33,7 +33,7 @@ double eta_of(const CalibrateDef& d, const WavePoint& p) {
 // The result so far: the target as given and every run done.
 CalibrateResult result_so_far(const CalibrateDef& d, const std::vector<WavePoint>& done) {
     CalibrateResult r;
-    r.status = "running";
+    r.status = CalibrationStatus::running;
     r.eta_target = d.eta_target;
     r.iterations = static_cast<int>(done.size());
     for (const auto& p : done) r.history.push_back({p.dp_nratio, eta_of(d, p)});
@@ -59,13 +59,13 @@ void first_guesses(const CalibrateDef& d, const WavePoint& zero, CalibrateResult
     if (std::isfinite(tau) && tau > 0.0) r.first_guess_kv = tau / (share * zero.kv_tau_n_per_unit_dp_nratio_s);
 }
 
-CalibratePlan finished(CalibrateResult r, const CalibrateDef& d, const std::string& status,
+CalibratePlan finished(CalibrateResult r, const CalibrateDef& d, CalibrationStatus status,
                        const std::string& reason, const WavePoint& best) {
     r.status = status;
     r.reason = reason;
     r.best_beta_n = best.dp_nratio;
     r.best_eta = eta_of(d, best);
-    if (status == "converged") {  // otherwise no number passes for an answer
+    if (status == CalibrationStatus::converged) {  // otherwise no number passes for an answer
         r.beta_n = best.dp_nratio;
         r.eta_achieved = eta_of(d, best);
     }
@@ -76,9 +76,9 @@ CalibratePlan finished(CalibrateResult r, const CalibrateDef& d, const std::stri
 std::optional<CalibratePlan> decided_by_eta0(const CalibrateDef& d, const WavePoint& zero, const CalibrateResult& r) {
     const double target = r.eta_target_model, eta0 = *r.eta0;
     if (std::abs(eta0 - target) <= d.tolerance * target)
-        return finished(r, d, "converged", "the beta_n = 0 model already matches", zero);
+        return finished(r, d, CalibrationStatus::converged, "the beta_n = 0 model already matches", zero);
     if (target < eta0)
-        return finished(r, d, "unreachable",
+        return finished(r, d, CalibrationStatus::unreachable,
                         "target " + std::to_string(target) + " is below eta_0 = " + std::to_string(eta0) +
                             ": the model loses more without normal dashpots (scattering, dispersion, "
                             "boundaries, dp_sratio) than the rock does",
@@ -141,17 +141,17 @@ CalibratePlan calibrate_step(const CalibrateDef& d, const std::vector<WavePoint>
             return {next_run(d, zero, *solver.next_x()), std::move(r)};
         }
         case SolverStatus::converged:
-            return finished(r, d, "converged", "|eta_sim - eta_target| within the tolerance", *best);
+            return finished(r, d, CalibrationStatus::converged, "|eta_sim - eta_target| within the tolerance", *best);
         case SolverStatus::unreachable:
-            return finished(r, d, "unreachable",
+            return finished(r, d, CalibrationStatus::unreachable,
                             "even dp_nratio = " + std::to_string(d.beta_max) +
                                 " does not reach the target: dashpots alone cannot supply this attenuation "
                                 "(the paper's conclusion 3); solver: " + solver.reason(),
                             *best);
         case SolverStatus::exhausted:
-            return finished(r, d, "exhausted", "the run budget ended before convergence; best point reported", *best);
+            return finished(r, d, CalibrationStatus::exhausted, "the run budget ended before convergence; best point reported", *best);
         case SolverStatus::failed:
-            return finished(r, d, "failed", "a simulated attenuation was not finite", *best);
+            return finished(r, d, CalibrationStatus::failed, "a simulated attenuation was not finite", *best);
     }
     return {std::nullopt, std::move(r)};
 }

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/scenes/calibration_status.h"
 #include "core/scenes/scene_sweep.h"
 
 namespace demcal {
@@ -31,7 +32,7 @@ struct CalibrationStep {
 };
 
 struct CalibrateResult {
-    std::string status;                     // "running", "converged", "unreachable", "exhausted"
+    CalibrationStatus status = CalibrationStatus::running;
     std::string reason;
     double eta_target = 0.0;                // [-] as given
     double eta_target_model = 0.0;          // [-] converted to the model's gauge spacing

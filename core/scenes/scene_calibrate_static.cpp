@@ -419,16 +419,6 @@ const char* to_string(StaticProperty p) { return row(p).name; }
 const char* to_string(MicroParameter p) { return parameter_names[static_cast<std::size_t>(p)]; }
 double default_tolerance(StaticProperty p) { return row(p).default_tolerance; }
 
-const char* to_string(CalibrationStatus s) {
-    switch (s) {
-        case CalibrationStatus::running: return "running";
-        case CalibrationStatus::converged: return "converged";
-        case CalibrationStatus::exhausted: return "exhausted";
-        case CalibrationStatus::unreachable: return "unreachable";
-    }
-    return "running";
-}
-
 std::vector<FreeParameter> default_free_parameters() {
     return {{MicroParameter::emod, 1e9, 1e12},
             {MicroParameter::kratio, 0.5, 10.0},

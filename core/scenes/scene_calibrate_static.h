@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "core/scenes/calibration_status.h"
 #include "core/scenes/scene_biaxial.h"
 #include "core/scenes/scene_brazilian.h"
 #include "core/scenes/scene_ucs.h"
@@ -103,8 +104,6 @@ struct StaticTrial {
     StaticMeasurement measured;
 };
 
-enum class CalibrationStatus { running, converged, exhausted, unreachable };
-const char* to_string(CalibrationStatus s);
 
 struct CalibrateStaticResult {
     CalibrationStatus status = CalibrationStatus::running;

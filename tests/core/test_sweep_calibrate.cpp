@@ -48,7 +48,7 @@ TEST(Calibrate, FindsTheBetaOfAReachableTargetInFewRuns) {
     d.tolerance = 0.002;
     int runs = 0;
     const CalibrateResult r = drive(d, [](double b) { return synthetic(b); }, &runs);
-    EXPECT_EQ(r.status, "converged") << r.reason;
+    EXPECT_EQ(r.status, CalibrationStatus::converged) << r.reason;
     ASSERT_TRUE(r.beta_n.has_value());
     EXPECT_NEAR(*r.beta_n, beta_true, 0.02);
     EXPECT_LE(runs, 8);
@@ -62,7 +62,7 @@ TEST(Calibrate, TargetBelowEta0IsUnreachableWithAReason) {
     d.eta_target = 0.005;
     int runs = 0;
     const CalibrateResult r = drive(d, [](double b) { return synthetic(b); }, &runs);
-    EXPECT_EQ(r.status, "unreachable");
+    EXPECT_EQ(r.status, CalibrationStatus::unreachable);
     EXPECT_NE(r.reason.find("eta_0"), std::string::npos) << r.reason;
     EXPECT_EQ(runs, 1);
 }
@@ -72,7 +72,7 @@ TEST(Calibrate, TargetNeedingBetaAboveOneIsUnreachable) {
     d.eta_target = synthetic(1.6).eta_peak;
     int runs = 0;
     const CalibrateResult r = drive(d, [](double b) { return synthetic(b); }, &runs);
-    EXPECT_EQ(r.status, "unreachable");
+    EXPECT_EQ(r.status, CalibrationStatus::unreachable);
     EXPECT_NE(r.reason.find("conclusion 3"), std::string::npos) << r.reason;
 }
 
