@@ -73,7 +73,11 @@ echo "web view: $DEMCAL_SERVER/jobs/$wave/view"
 
 echo
 echo "== 3. sweep: eta(beta_n) on the fast strip (8 m x 0.6 m, periodic sides; beta_s = 0.5)"
-sweep=$(run sweep --set fidelity=fast --set dp_sratio=0.5 --set 'dp_nratio_values=[0.2,0.4,0.6,0.8,1.0]')
+# Seed 3: over seeds the fast strip's eta at small beta_n scatters around 0 (README "eta over
+# seeds": -0.08 +- 0.16 % peak); at seed 1 it is negative at every beta_n, and a calibration target
+# must be > 0. Step 4 says so instead of failing if a seed gives no positive target.
+seed=3
+sweep=$(run sweep --set fidelity=fast --set seed=$seed --set dp_sratio=0.5 --set 'dp_nratio_values=[0.2,0.4,0.6,0.8,1.0]')
 "$cli" result "$sweep" --get rows --table
 
 echo
@@ -82,14 +86,19 @@ target=$("$cli" --json result "$sweep" --get rows | python3 -c '
 import json, sys
 rows = json.load(sys.stdin)
 print((rows[2]["eta_peak"] + rows[3]["eta_peak"]) / 2)')
-cal=$(run calibrate --set fidelity=fast --set dp_sratio=0.5 --set "eta_target=$target")
-for key in status beta_n eta_target eta_achieved eta0 first_guess_paper_eq_3_6 first_guess_kelvin_voigt iterations; do
-  printf '%-26s %s\n' "$key" "$("$cli" result "$cal" --get "$key")"
-done
+if python3 -c "import sys; sys.exit(0 if float('$target') > 0 else 1)"; then
+  cal=$(run calibrate --set fidelity=fast --set seed=$seed --set dp_sratio=0.5 --set "eta_target=$target")
+  for key in status beta_n best_beta_n eta_target eta_achieved eta0 first_guess_paper_eq_3_6 first_guess_kelvin_voigt iterations; do
+    printf '%-26s %s\n' "$key" "$("$cli" result "$cal" --get "$key")"
+  done
+else
+  echo "demo: eta between those rows is $target <= 0 at seed $seed (incident and reflected waves superpose"
+  echo "      at a wavelength of eight model lengths; README 'eta over seeds'): no target to calibrate to"
+fi
 
 echo
 echo "== 5. calibrate to the paper's 6 % (its Fig. 3.6 range): reachable?"
-paper=$(run calibrate --set fidelity=fast --set dp_sratio=0.5 --set eta_target=0.06)
+paper=$(run calibrate --set fidelity=fast --set seed=$seed --set dp_sratio=0.5 --set eta_target=0.06)
 for key in status reason beta_n eta_achieved iterations; do
   printf '%-13s %s\n' "$key" "$("$cli" result "$paper" --get "$key")"
 done
