@@ -48,8 +48,8 @@ target_compile_options(demcal_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
   -Wno-sign-conversion $<$<BOOL:${DEMCAL_WERROR}>:-Werror>)
 
 # The sanitizer build is compiled without optimisation (-O0, line tables only): instrumented -O2
-# code of the header-heavy layers (Beast, nlohmann-json, GoogleTest) costs 4-7x the compile time
-# of -O0 for no extra checking. The core's loops keep -O1 (core/CMakeLists.txt) so its unit tests
+# code of the header-heavy layers (Beast, nlohmann-json, GoogleTest) costs about 4x the compile
+# time of -O0 (server/session.cpp: 164 s against 40 s of CPU) for no extra checking. The core's loops keep -O1 (core/CMakeLists.txt) so its unit tests
 # stay quick under ASan.
 if(DEMCAL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
