@@ -223,7 +223,10 @@ TEST_F(SlurmLive, SlurmNodeFailureIsRequeuedWithinMaxAttempts) {
     TempDir dir;
     ServerProcess server(dir.str(), slurm_args(dir.str("shared"), {"--max-attempts", "2"}), demcal::test::fake_runner());
     auto c = server.client();
-    const std::string id = post(c, "custom", demcal::test::execute_body(600));  // 6 s
+    // 2000 steps, not 600: the node must go down while the run is still on it; the shorter run
+    // could finish first on a loaded machine (seen once: attempt 1 succeeded before scontrol took
+    // the node down).
+    const std::string id = post(c, "custom", demcal::test::execute_body(2000));
     const auto deadline = Clock::now() + std::chrono::seconds(30);
     while (Clock::now() < deadline &&
            demcal::test::shell_output("squeue -h -t running -o %i").find_first_of("0123456789") == std::string::npos)
@@ -237,7 +240,7 @@ TEST_F(SlurmLive, SlurmNodeFailureIsRequeuedWithinMaxAttempts) {
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
     // ReturnToService=2 usually brings the node back by itself; resume it in case it did not.
     demcal::test::shell_output("scontrol update nodename=localhost state=resume >/dev/null 2>&1");
-    const json s = wait_final(c, id, std::chrono::seconds(60));
+    const json s = wait_final(c, id, std::chrono::seconds(120));
     ASSERT_EQ(s["status"], "successful") << s.dump();
     EXPECT_EQ(s["dem:attempt"], 2);
     const auto submitted = submitted_names(dir.str("shared/slurm/submissions.log"));
