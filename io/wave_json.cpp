@@ -334,6 +334,7 @@ json wave_result_to_json(const WaveResult& r, const WaveOutput& out) {
                         {"energy_input_j", g.energy_input_j},
                         {"energy_dashpot_j", g.energy_dashpot_j},
                         {"energy_absorbed_j", g.energy_absorbed_j},
+                        {"energy_slip_j", g.energy_slip_j},
                         {"energy_ledger_residual", g.energy_ledger_residual},
                         {"ambient_velocity_m_s", g.ambient_velocity_m_s},
                         {"numerical_energy_error", g.numerical_energy_error},

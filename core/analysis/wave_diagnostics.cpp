@@ -177,18 +177,18 @@ double backward_energy_share(const std::vector<double>& va, const std::vector<do
 
 namespace {
 
-// The energy balance of the run (the ledger before and after the pulse).
+// The energy balance of the run (what the ledger's terms did between before and after the pulse).
 void energy_diagnostics(const WaveRecord& rec, WaveDiagnostics& dg) {
-    const EnergyLedger& e0 = rec.ledger_start;
-    const EnergyLedger& e = rec.ledger_end;
-    dg.energy_input_j = e.boundary_work - e0.boundary_work;
-    dg.energy_dashpot_j = e.dashpot - e0.dashpot;
-    dg.energy_absorbed_j = e.absorbed - e0.absorbed;
+    const EnergyLedger run = rec.ledger_end.change_since(rec.ledger_start);
+    dg.energy_input_j = run.boundary_work;
+    dg.energy_dashpot_j = run.dashpot;
+    dg.energy_slip_j = run.slip;
+    dg.energy_absorbed_j = run.absorbed;
+    const double input = dg.energy_input_j;
     // what the pulse left behind (the prestressed model's own strain energy subtracted)
-    dg.reflected_energy_fraction = dg.energy_input_j > 0.0 ? (e.stored() - e0.stored()) / dg.energy_input_j : 0.0;
-    dg.energy_ledger_residual =
-        dg.energy_input_j > 0.0 ? std::abs(e.balance() - e0.balance()) / dg.energy_input_j : 0.0;
-    dg.numerical_energy_error = dg.energy_input_j > 0.0 ? (e.balance() - e0.balance()) / dg.energy_input_j : 0.0;
+    dg.reflected_energy_fraction = input > 0.0 ? run.stored() / input : 0.0;
+    dg.numerical_energy_error = input > 0.0 ? run.balance() / input : 0.0;
+    dg.energy_ledger_residual = std::abs(dg.numerical_energy_error);
 }
 
 // The measured contributions that can change int v^2 between gauges besides attenuation:

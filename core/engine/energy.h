@@ -20,6 +20,24 @@ struct EnergyLedger {
     double dissipated() const { return dashpot + slip + local_damping + bond_break + absorbed; }
     // Constant in time for exact bookkeeping (equal to the initial stored energy).
     double balance() const { return stored() + dissipated() - boundary_work; }
+
+    // What changed since `before`, term by term. Take a run's balance change from this, never
+    // as balance() - before.balance(): a term that only grew before the run (a specimen's
+    // settling books ~1e8 J of local damping) makes both totals so large that the few nJ a run
+    // creates or loses round away to exactly 0.
+    EnergyLedger change_since(const EnergyLedger& before) const {
+        EnergyLedger d;
+        d.kinetic = kinetic - before.kinetic;
+        d.strain_linear = strain_linear - before.strain_linear;
+        d.strain_bond = strain_bond - before.strain_bond;
+        d.dashpot = dashpot - before.dashpot;
+        d.slip = slip - before.slip;
+        d.local_damping = local_damping - before.local_damping;
+        d.bond_break = bond_break - before.bond_break;
+        d.absorbed = absorbed - before.absorbed;
+        d.boundary_work = boundary_work - before.boundary_work;
+        return d;
+    }
 };
 
 }  // namespace demcal

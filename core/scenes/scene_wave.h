@@ -145,6 +145,7 @@ struct WaveDiagnostics {
     double energy_input_j = 0.0;            // [J] work done by the source
     double energy_dashpot_j = 0.0;          // [J] dissipated by the contact dashpots
     double energy_absorbed_j = 0.0;         // [J] taken by the viscous boundary
+    double energy_slip_j = 0.0;             // [J] dissipated by frictional slip at contacts
     double energy_ledger_residual = 0.0;    // [-] |balance - initial| / input
     double ambient_velocity_m_s = 0.0;      // [m/s] largest gauge velocity when the pulse started
     // The integrator's own energy error: (ledger balance after - before) / energy input, signed

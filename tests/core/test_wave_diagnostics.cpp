@@ -115,6 +115,24 @@ TEST(WaveDiagnostics, EnergyBalanceAndReflectedShareFromTheLedger) {
     EXPECT_NEAR(r.diagnostics.energy_ledger_residual, 0.0, 1e-12);
 }
 
+// A specimen's settling books ~1e8 J of local damping before the pulse (measured on the fast
+// strip: 1.67e8 J); the run's few nJ of integrator error must survive it, not round to 0.
+TEST(WaveDiagnostics, NumericalErrorSurvivesTheSettlingsLargeLedgerTerms) {
+    const WaveDef d = strip_def();
+    WaveRecord rec = synthetic_record(1e-3);
+    rec.ledger_start.local_damping = rec.ledger_end.local_damping = 1.6714062831237596e8;
+    rec.ledger_start.strain_linear = 1.55;  // the prestressed model's own strain energy
+    rec.ledger_end.strain_linear = 1.55;
+    rec.ledger_end.absorbed = 2.88;         // 2.88 J out at the far end, 0.02 J to friction
+    rec.ledger_end.slip = 0.02;
+    rec.ledger_end.kinetic = 0.1 + 3e-9;    // 3 nJ more than the input leaves: created
+    const WaveResult r = analysed(d, rec);
+    EXPECT_NEAR(r.diagnostics.numerical_energy_error, 1e-9, 1e-15);
+    EXPECT_NEAR(r.diagnostics.energy_ledger_residual, 1e-9, 1e-15);
+    EXPECT_NEAR(r.diagnostics.energy_slip_j, 0.02, 1e-15);
+    EXPECT_NEAR(r.diagnostics.reflected_energy_fraction, (0.1 + 3e-9) / 3.0, 1e-15);
+}
+
 TEST(WaveDiagnostics, WarnsOfALongWavelengthAMismatchedBoundaryAndMotionBeforeThePulse) {
     const WaveDef d = strip_def();
     WaveRecord rec = synthetic_record(1e-3);
