@@ -49,10 +49,12 @@ TEST(WaveSeedsSlow, EveryResultBoundsItsNumericalErrorAndExplainsNegativeEta) {
         const double eta_e = r["eta_energy_mean"], eta_p = r["eta_peak_mean"];
         // the README's "eta over seeds" table is these lines
         std::printf("[ seed %d ] eta_energy %.4f %% eta_peak %.4f %% C_p %.0f m/s numerical_error %.2e "
-                    "reflected_share %.2e superposition_bound %.4f energy_left %.4f\n",
+                    "reflected_share %.2e superposition_bound %.4f energy_left %.4f slip %.2e dashpot %.2e\n",
                     seed, 100.0 * eta_e, 100.0 * eta_p, r["cp_m_s"].get<double>(),
                     d["numerical_energy_error"].get<double>(), d["reflected_share_at_gauges"].get<double>(),
-                    d["superposition_bound"].get<double>(), d["reflected_energy_fraction"].get<double>());
+                    d["superposition_bound"].get<double>(), d["reflected_energy_fraction"].get<double>(),
+                    d["energy_slip_j"].get<double>() / d["energy_input_j"].get<double>(),
+                    d["energy_dashpot_j"].get<double>() / d["energy_input_j"].get<double>());
         EXPECT_LT(std::abs(d["numerical_energy_error"].get<double>()), 0.1 * std::abs(eta_e)) << "seed " << seed;
         EXPECT_GE(d["reflected_share_at_gauges"].get<double>(), 0.0);
         for (auto [name, eta] : {std::pair{"eta_energy_mean", eta_e}, std::pair{"eta_peak_mean", eta_p}}) {
