@@ -72,16 +72,8 @@ void ContactStore::set(std::size_t k, const ContactConfig& cfg, const ContactSta
     h.ks = cfg.ks;
     h.cn = cfg.cn;
     h.cs = cfg.cs;
-    h.fn = st.fn;
-    h.fs = st.fs;
-    h.fdn = st.fdn;
-    h.fds = st.fds;
-    h.e_dashpot = st.e_dashpot;
-    h.e_slip = st.e_slip;
+    store_linear_state(h, st);
     h.carried = st.carried;
-    h.bond_state = st.bond;
-    h.slipping = st.slipping;
-    h.touching = st.touching;
     cold[k] = {cfg.dt_kn, cfg.dt_ks, st.e_break};
     if (st.bond == BondState::none) {
         h.bond = no_bond;

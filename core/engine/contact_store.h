@@ -87,6 +87,21 @@ struct ContactHot {
     bool touching = false;
 };
 
+// Writes a contact's linear state (the fields a kernel update changes) into its hot record,
+// from the exchange form (ContactState) or the kernel's view (HotState) alike.
+template <class State>
+inline void store_linear_state(ContactHot& h, const State& st) {
+    h.fn = st.fn;
+    h.fs = st.fs;
+    h.fdn = st.fdn;
+    h.fds = st.fds;
+    h.e_dashpot = st.e_dashpot;
+    h.e_slip = st.e_slip;
+    h.bond_state = st.bond;
+    h.slipping = st.slipping;
+    h.touching = st.touching;
+}
+
 // The part read only when the timestep is recomputed, or when the energy is summed.
 struct ContactCold {
     double dt_kn = 0.0;    // [N/m] normal stiffness for the timestep, incl. dashpot inflation

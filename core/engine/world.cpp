@@ -569,15 +569,7 @@ inline ContactResultant advance_contact(ContactHot& h, BondRecord* bonds, Contac
         st.pb_m = bond->m;
     }
     const ContactResultant r = kernel::update_contact(cfg, st, kin);
-    h.fn = st.fn;
-    h.fs = st.fs;
-    h.fdn = st.fdn;
-    h.fds = st.fds;
-    h.e_dashpot = st.e_dashpot;
-    h.e_slip = st.e_slip;
-    h.bond_state = st.bond;
-    h.slipping = st.slipping;
-    h.touching = st.touching;
+    store_linear_state(h, st);
     if (bond) {
         bond->fn = st.pb_fn;
         bond->fs = st.pb_fs;
