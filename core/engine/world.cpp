@@ -193,6 +193,18 @@ double normal_deviate(std::mt19937_64& rng) {
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
 }
 
+// Installs a parallel bond on contact c with its strengths drawn from bd (normal deviates from
+// rng, clipped at 0). The caller calls repack_bonds() once after a batch.
+void bond_contact(ContactStore& contacts, std::size_t c, const BondDef& bd, double r1, double r2,
+                  std::mt19937_64& rng) {
+    const double ten = std::max(0.0, bd.pb_ten + bd.pb_ten_sd * normal_deviate(rng));
+    const double coh = std::max(0.0, bd.pb_coh + bd.pb_coh_sd * normal_deviate(rng));
+    ContactConfig cfg = contacts.config(c);
+    ContactState st = contacts.state(c);
+    install_bond(bd, r1, r2, ten, coh, cfg, st);
+    contacts.set(c, cfg, st);
+}
+
 }  // namespace
 
 void World::rebuild() {
@@ -350,12 +362,7 @@ std::size_t World::install_bonds(double gap_max, std::uint64_t seed) {
     for (std::size_t c = 0; c < contacts_.size(); ++c) {
         if (!qualifies(c)) continue;
         const auto i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
-        const double ten = std::max(0.0, bd.pb_ten + bd.pb_ten_sd * normal_deviate(rng));
-        const double coh = std::max(0.0, bd.pb_coh + bd.pb_coh_sd * normal_deviate(rng));
-        ContactConfig cfg = contacts_.config(c);
-        ContactState st = contacts_.state(c);
-        demcal::install_bond(bd, bodies_.radius[i], bodies_.radius[j], ten, coh, cfg, st);
-        contacts_.set(c, cfg, st);
+        bond_contact(contacts_, c, bd, bodies_.radius[i], bodies_.radius[j], rng);
         ++installed;
     }
     contacts_.repack_bonds();
@@ -379,12 +386,7 @@ bool World::install_bond(std::uint32_t i, std::uint32_t j, std::uint64_t seed) {
     }
     std::mt19937_64 rng(seed ^ key);
     const BondDef& bd = settings_.model.bond;
-    const double ten = std::max(0.0, bd.pb_ten + bd.pb_ten_sd * normal_deviate(rng));
-    const double coh = std::max(0.0, bd.pb_coh + bd.pb_coh_sd * normal_deviate(rng));
-    ContactConfig cfg = contacts_.config(c);
-    ContactState st = contacts_.state(c);
-    demcal::install_bond(bd, bodies_.radius[i], bodies_.radius[j], ten, coh, cfg, st);
-    contacts_.set(c, cfg, st);
+    bond_contact(contacts_, c, bd, bodies_.radius[i], bodies_.radius[j], rng);
     contacts_.repack_bonds();
     build_gather_table();
     out_fx_.resize(contacts_.size());
