@@ -77,8 +77,8 @@ echo "== 3. sweep: eta(beta_n) on the fast strip (8 m x 0.6 m, periodic sides; b
 # seeds": -0.08 +- 0.16 % peak); at seed 1 it is negative at every beta_n, and a calibration target
 # must be > 0. Step 4 says so instead of failing if a seed gives no positive target.
 seed=3
+# (`demcal wait` prints the sweep's table when the job ends.)
 sweep=$(run sweep --set fidelity=fast --set seed=$seed --set dp_sratio=0.5 --set 'dp_nratio_values=[0.2,0.4,0.6,0.8,1.0]')
-"$cli" result "$sweep" --get rows --table
 
 echo
 echo "== 4. calibrate: dp_nratio for a target eta (a 'field' value between two sweep rows)"
