@@ -56,13 +56,6 @@ if(DEMCAL_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# The git revision goes into every result's provenance.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-  OUTPUT_VARIABLE DEMCAL_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT DEMCAL_GIT_REVISION)
-  set(DEMCAL_GIT_REVISION "unknown")
-endif()
-
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -20,4 +20,13 @@ add_library(demcal_io STATIC
 demcal_layer_includes(demcal_io io)
 target_link_libraries(demcal_io PUBLIC demcal_core nlohmann_json::nlohmann_json PRIVATE demcal_warnings)
 set_source_files_properties(provenance.cpp PROPERTIES COMPILE_DEFINITIONS
-  "DEMCAL_VERSION=\"${PROJECT_VERSION}\";DEMCAL_GIT_REVISION=\"${DEMCAL_GIT_REVISION}\";DEMCAL_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
+  "DEMCAL_VERSION=\"${PROJECT_VERSION}\";DEMCAL_BUILD_TYPE=\"${CMAKE_BUILD_TYPE}\"")
+# The git revision goes into every result's provenance: read at build time, not configure time.
+set(demcal_generated ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(demcal_git_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${demcal_generated}/demcal_git_revision.h
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_revision.cmake
+  BYPRODUCTS ${demcal_generated}/demcal_git_revision.h
+  COMMENT "git revision for provenance" VERBATIM)
+add_dependencies(demcal_io demcal_git_revision)
+target_include_directories(demcal_io PRIVATE ${demcal_generated})

@@ -5,9 +5,7 @@
 #ifndef DEMCAL_VERSION
 #define DEMCAL_VERSION "0.0.0"
 #endif
-#ifndef DEMCAL_GIT_REVISION
-#define DEMCAL_GIT_REVISION "unknown"
-#endif
+#include "demcal_git_revision.h"  // generated at build time (cmake/git_revision.cmake)
 #ifndef DEMCAL_BUILD_TYPE
 #define DEMCAL_BUILD_TYPE "unknown"
 #endif

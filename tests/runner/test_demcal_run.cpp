@@ -61,6 +61,23 @@ TEST(DemcalRun, RunsAndReportsJson) {
     EXPECT_EQ(r["provenance"]["params"]["contact"]["emod"], 1e8);
 }
 
+// The provenance names the commit the binary was built from, not the one its build directory
+// was configured at (an incremental build after a commit used to keep the old revision).
+TEST(DemcalRun, ProvenanceNamesTheCommitTheBinaryWasBuiltFrom) {
+    const std::string cmd = std::string("git -C ") + DEMCAL_SOURCE_DIR + " rev-parse --short=12 HEAD 2>/dev/null";
+    std::string head;
+    FILE* p = popen(cmd.c_str(), "r");
+    std::array<char, 64> buf{};
+    while (std::size_t n = std::fread(buf.data(), 1, buf.size(), p)) head.append(buf.data(), n);
+    if (pclose(p) != 0 || head.empty()) GTEST_SKIP() << "the sources are not a git checkout";
+    head.erase(head.find_last_not_of("\n") + 1);
+    const Outcome o = run(two_disks());
+    ASSERT_EQ(o.exit_code, 0) << o.err;
+    const std::string rev = nlohmann::json::parse(o.out)["provenance"]["git_revision"];
+    // "<hash>" or "<hash>-dirty" (tracked files differed from HEAD when it was built)
+    EXPECT_EQ(rev.substr(0, rev.find('-')), head) << "rebuild after a commit: the binary says " << rev;
+}
+
 TEST(DemcalRun, SameInputGivesIdenticalResultApartFromWallTime) {
     Outcome a = run(two_disks()), b = run(two_disks());
     auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
