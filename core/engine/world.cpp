@@ -666,10 +666,17 @@ void World::record_switch(std::size_t c, ContactHot& h, bool switched, double fn
     if (switched) defect += 0.5 * (h.fn * h.fn - fn_old * fn_old) / h.kn - 0.5 * (fn_old + h.fn) * d_dn;
     const std::uint32_t i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
     const double d_central = -dt_ * ((b.vx[j] - b.vx[i]) * n.x + (b.vy[j] - b.vy[i]) * n.y);
+    // What switch_corrections' sweeps need that the positions fix: computed here, in the parallel
+    // loop, once (it was recomputed four times per contact in the serial corrections).
+    const Vec2 d = separation(i, j);
+    const Vec2 nc = d * (1.0 / d.norm());
+    double w = 0.0;
+    for (const std::uint32_t q : {i, j})
+        w += b.inv_mass[q] * (((b.fixed[q] & dof_x) ? 0.0 : nc.x * nc.x) + ((b.fixed[q] & dof_y) ? 0.0 : nc.y * nc.y));
     std::size_t slot;
 #pragma omp atomic capture
     slot = n_switched++;
-    const Switched sw{static_cast<std::uint32_t>(c), defect, d_central, 0.0};
+    const Switched sw{static_cast<std::uint32_t>(c), i, j, defect, d_central, 0.0, nc, dt_ * dt_ * w};
     if (slot < switched_.size()) {
         switched_[slot] = sw;
     } else {
@@ -721,48 +728,39 @@ void World::switch_corrections() {
     // not depend on the thread count.
     e_switch_pending_ = 0.0;
     if (n_switched_ == 0) return;
-    std::sort(switched_.begin(), switched_.begin() + static_cast<long>(n_switched_),
-              [](const Switched& a, const Switched& b) { return a.contact < b.contact; });
+    const auto by_contact = [](const Switched& a, const Switched& b) { return a.contact < b.contact; };
+    const auto first = switched_.begin(), last = first + static_cast<long>(n_switched_);
+    if (!std::is_sorted(first, last, by_contact)) std::sort(first, last, by_contact);  // 1 thread: sorted
     Bodies& b = bodies_;
     const double dt = dt_;
-    // s2 (without this correction's own e) and mu for switched contact k
-    auto predict = [&](const Switched& sw, Vec2& n, double& mu) {
-        const std::uint64_t key = contacts_.key[sw.contact];
-        const std::uint32_t i = key_first(key), j = key_second(key);
-        const Vec2 d = separation(i, j);
-        n = d * (1.0 / d.norm());
-        double w = 0.0, vn = 0.0;
-        for (const auto& [q, sign] : {std::pair{i, -1.0}, std::pair{j, 1.0}}) {
+    // s2 (without this correction's own e) for switched contact k
+    auto predict = [&](const Switched& sw) {
+        double vn = 0.0;
+        for (const auto& [q, sign] : {std::pair{sw.i, -1.0}, std::pair{sw.j, 1.0}}) {
             const bool fx = b.fixed[q] & dof_x, fy = b.fixed[q] & dof_y;
             const double vx = fx ? b.vx[q] : b.vx[q] + dt * b.fx[q] * b.inv_mass[q];
             const double vy = fy ? b.vy[q] : b.vy[q] + dt * b.fy[q] * b.inv_mass[q];
-            w += b.inv_mass[q] * ((fx ? 0.0 : n.x * n.x) + (fy ? 0.0 : n.y * n.y));
-            vn += sign * (vx * n.x + vy * n.y);
+            vn += sign * (vx * sw.n.x + vy * sw.n.y);
         }
-        mu = dt * dt * w;
-        return -dt * vn + mu * sw.e;  // the own e pushes apart: remove it
+        return -dt * vn + sw.mu * sw.e;  // the own e pushes apart: remove it
     };
-    auto apply = [&](const Switched& sw, Vec2 n, double de) {
-        const std::uint64_t key = contacts_.key[sw.contact];
-        const std::uint32_t i = key_first(key), j = key_second(key);
-        b.fx[j] += de * n.x;
-        b.fy[j] += de * n.y;
-        b.fx[i] -= de * n.x;
-        b.fy[i] -= de * n.y;
+    auto apply = [&](const Switched& sw, double de) {
+        b.fx[sw.j] += de * sw.n.x;
+        b.fy[sw.j] += de * sw.n.y;
+        b.fx[sw.i] -= de * sw.n.x;
+        b.fy[sw.i] -= de * sw.n.y;
     };
     for (std::size_t k = 0; k < n_switched_; ++k) switched_[k].e = 0.0;
     for (int sweep = 0; sweep < 3; ++sweep) {
         for (std::size_t k = 0; k < n_switched_; ++k) {
             Switched& sw = switched_[k];
-            Vec2 n;
-            double mu = 0.0;
-            const double s2 = predict(sw, n, mu);
+            const double s2 = predict(sw);
             const double sum = sw.d_central + s2;
-            const double disc = sum * sum - 8.0 * mu * sw.defect;
+            const double disc = sum * sum - 8.0 * sw.mu * sw.defect;
             double e = 0.0;
             if (sum * sw.d_central > 0.0 && std::abs(sum) >= 0.5 * std::abs(sw.d_central) && disc >= 0.0)
                 e = 4.0 * sw.defect / (sum + std::copysign(std::sqrt(disc), sum));
-            apply(sw, n, e - sw.e);
+            apply(sw, e - sw.e);
             sw.e = e;
         }
     }
@@ -773,9 +771,7 @@ void World::switch_corrections() {
             continue;
         }
         // e's work over the next step is fixed now: the ledger books it at once
-        Vec2 n;
-        double mu = 0.0;
-        const double s2 = predict(sw, n, mu) - mu * sw.e;
+        const double s2 = predict(sw) - sw.mu * sw.e;
         e_switch_pending_ -= 0.5 * sw.e * s2;
         // what the sweeps left of the defect is carried
         const double left = sw.defect - 0.5 * sw.e * (sw.d_central + s2);

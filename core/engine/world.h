@@ -226,9 +226,12 @@ private:
     // normal displacement of the step [m]
     struct Switched {
         std::uint32_t contact;
+        std::uint32_t i, j;  // its bodies
         double defect;
         double d_central;
-        double e;  // [N] the correction force applied
+        double e;   // [N] the correction force applied
+        Vec2 n;     // unit normal from the end-of-step positions (fixed during the corrections)
+        double mu;  // dt^2 (1/m_i + 1/m_j) along n, free DOFs only
     };
     // Sized to the most contacts that ever switched in one step (not to the list): the force
     // loop writes the first switched_.size() by slot, the rest into the overflow, merged after.
