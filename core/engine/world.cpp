@@ -9,9 +9,21 @@
 #include "core/engine/plausibility.h"
 #include "core/error.h"
 
+#ifdef DEMCAL_HAVE_OPENMP
+#include <omp.h>
+#endif
+
 namespace demcal {
 
 namespace {
+int omp_thread() {
+#ifdef DEMCAL_HAVE_OPENMP
+    return omp_get_thread_num();
+#else
+    return 0;
+#endif
+}
+
 // The kernel's views of a ball-ball contact (contact_kernel.h): locals the loop fills from the
 // compact records (contact_store.h) and writes back; the bond members only for a bonded one.
 struct HotConfig {
@@ -26,9 +38,13 @@ struct HotState {
     bool slipping, touching;
     double pb_fn = 0.0, pb_fs = 0.0, pb_m = 0.0, e_break = 0.0;
 };
-// Below this many items a parallel region costs more than it saves (thread wake-up is a few
-// microseconds); the result is bit-identical either way.
-constexpr std::size_t parallel_min = 1024;
+// Below this many contacts the force loop runs on one thread whatever the host asked for: the
+// threads' wake-up (passive waiting, runner/omp_wait_policy.h) and the serial stages around the
+// loop (switching corrections, walls, ledger) outweigh the split. Measured idle on 2 cores,
+// 1 vs 2 threads: the standard wave strip (2 619 disks, ~6 000 contacts) 21.5 vs 28.9 s, the
+// paper's UCS specimen (1 646 disks) 9.1 vs 9.8 s; the bonded lattice gains 1.27x at 7 500
+// contacts and 1.39x at 30 000. The result is bit-identical either way.
+constexpr std::size_t parallel_min = 8192;
 // The Verlet and local-damping loops do a few flops per body, less than a parallel region's
 // start and join for a few thousand disks (perf: a quarter of the 1 646-disk UCS step went to
 // libgomp on 2 threads); they pay off on the large packings of bench_engine.
@@ -604,13 +620,16 @@ void World::contact_forces(int threads) {
     const ModelConstants model = contacts_.model;
     const bool periodic = settings_.periodic_x.has_value();
     const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
-    std::size_t n_switched = 0;
-    (void)threads;
+    const bool parallel = threads > 1 && nc >= parallel_min;
+    if (switched_by_thread_.size() < static_cast<std::size_t>(std::max(1, threads)))
+        switched_by_thread_.resize(static_cast<std::size_t>(std::max(1, threads)));
+    for (SwitchBuffer& buf : switched_by_thread_) buf.list.clear();
     // One parallel region for both loops: on small models (the UCS specimen) the threads' start
     // and join, not the work, was a quarter of the step. The barrier between the loops stays.
-#pragma omp parallel num_threads(threads) if (nc >= parallel_min)
+#pragma omp parallel num_threads(threads) if (parallel)
     {
     PairGeometry geo[force_block];
+    std::vector<Switched>& my_switched = switched_by_thread_[static_cast<std::size_t>(omp_thread())].list;
 #pragma omp for schedule(static) reduction(+ : broke)
     for (std::size_t blk = 0; blk < n_blocks; ++blk) {
         const std::size_t c0 = blk * force_block, c1 = std::min(nc, c0 + force_block);
@@ -630,7 +649,7 @@ void World::contact_forces(int threads) {
             const ContactResultant r = advance_contact(h, bonds, colds[c], model, g.kin);
             const bool switched = h.touching != was_touching;
             if ((switched || h.carried != 0.0f) && !at_rest_ && h.kn > 0.0)
-                record_switch(c, h, switched, fn_old, g.n, g.kin.d_dn, n_switched);
+                record_switch(c, h, switched, fn_old, g.n, g.kin.d_dn, my_switched);
             const Vec2 t = g.n.perp();
             const Vec2 r2 = g.r1 - Vec2{g.dx, g.dy};  // x_c - x_j
             const Vec2 f2 = g.n * r.fn + t * r.fs;
@@ -644,19 +663,14 @@ void World::contact_forces(int threads) {
     gather_forces();
     }  // omp parallel
     if (broke > 0) bonds_broke_ = true;
-    n_switched_ = n_switched;
-    if (!switched_overflow_.empty()) {
-        // More contacts switched than ever before: the buffer grows to this step's count (the
-        // order is restored by switch_corrections' sort by contact).
-        const std::size_t had = switched_.size();
-        switched_.resize(n_switched);
-        std::copy(switched_overflow_.begin(), switched_overflow_.end(), switched_.begin() + static_cast<long>(had));
-        switched_overflow_.clear();
-    }
+    // joined in thread order = contact order (see SwitchBuffer)
+    switched_.clear();
+    for (const SwitchBuffer& buf : switched_by_thread_) switched_.insert(switched_.end(), buf.list.begin(), buf.list.end());
+    n_switched_ = switched_.size();
 }
 
 void World::record_switch(std::size_t c, ContactHot& h, bool switched, double fn_old, Vec2 n, double d_dn,
-                          std::size_t& n_switched) {
+                          std::vector<Switched>& out) const {
     // The linear spring switched within this step: record its energy defect (stored change minus
     // work, which the trapezoid leaves when the stiffness jumps inside the step), plus any defect
     // carried from an earlier step, for switch_corrections(). Called from the parallel force loop.
@@ -673,16 +687,7 @@ void World::record_switch(std::size_t c, ContactHot& h, bool switched, double fn
     double w = 0.0;
     for (const std::uint32_t q : {i, j})
         w += b.inv_mass[q] * (((b.fixed[q] & dof_x) ? 0.0 : nc.x * nc.x) + ((b.fixed[q] & dof_y) ? 0.0 : nc.y * nc.y));
-    std::size_t slot;
-#pragma omp atomic capture
-    slot = n_switched++;
-    const Switched sw{static_cast<std::uint32_t>(c), i, j, defect, d_central, 0.0, nc, dt_ * dt_ * w};
-    if (slot < switched_.size()) {
-        switched_[slot] = sw;
-    } else {
-#pragma omp critical(demcal_switched_overflow)
-        switched_overflow_.push_back(sw);
-    }
+    out.push_back({static_cast<std::uint32_t>(c), i, j, defect, d_central, 0.0, nc, dt_ * dt_ * w});
 }
 
 void World::gather_forces() {
@@ -730,7 +735,8 @@ void World::switch_corrections() {
     if (n_switched_ == 0) return;
     const auto by_contact = [](const Switched& a, const Switched& b) { return a.contact < b.contact; };
     const auto first = switched_.begin(), last = first + static_cast<long>(n_switched_);
-    if (!std::is_sorted(first, last, by_contact)) std::sort(first, last, by_contact);  // 1 thread: sorted
+    // contact order by construction (SwitchBuffer); the check costs one pass over a few hundred
+    if (!std::is_sorted(first, last, by_contact)) std::sort(first, last, by_contact);
     Bodies& b = bodies_;
     const double dt = dt_;
     // s2 (without this correction's own e) for switched contact k
@@ -1017,7 +1023,8 @@ std::size_t World::memory_bytes() const {
     for (const auto* v : {&out_fx_, &out_fy_, &out_t1_, &out_t2_}) n += bytes(*v);
     n += contacts_.memory_bytes();
     n += bytes(wall_contacts_.key) + bytes(wall_contacts_.config) + bytes(wall_contacts_.state);
-    n += bytes(switched_) + bytes(switched_overflow_) + bytes(constrained_);
+    n += bytes(switched_) + bytes(constrained_);
+    for (const SwitchBuffer& buf : switched_by_thread_) n += bytes(buf.list);
     n += bytes(candidates_) + bytes(fresh_) + bytes(gather_) + bytes(gather_offset_);
     return n;
 }

@@ -185,8 +185,9 @@ private:
     void detect();
     void contact_forces(int threads);
     void gather_forces();  // part of contact_forces, inside its parallel region
+    struct Switched;
     void record_switch(std::size_t c, ContactHot& h, bool switched, double fn_old, Vec2 n, double d_dn,
-                       std::size_t& n_switched);  // ditto
+                       std::vector<Switched>& out) const;  // ditto
     void boundary_forces();
     void switch_corrections();
     void constraint_work();
@@ -221,9 +222,8 @@ private:
 
     // per-contact resultants from the force stage: force on piece 2 (x, y), torques on 1 and 2
     std::vector<double> out_fx_, out_fy_, out_t1_, out_t2_;
-    // contacts whose linear spring closed or opened in this step (filled by the force stage in
-    // any order, sorted by switch_corrections): contact index, energy defect [J], central
-    // normal displacement of the step [m]
+    // contacts whose linear spring closed or opened in this step, in contact order: contact
+    // index, energy defect [J], central normal displacement of the step [m]
     struct Switched {
         std::uint32_t contact;
         std::uint32_t i, j;  // its bodies
@@ -233,10 +233,16 @@ private:
         Vec2 n;     // unit normal from the end-of-step positions (fixed during the corrections)
         double mu;  // dt^2 (1/m_i + 1/m_j) along n, free DOFs only
     };
-    // Sized to the most contacts that ever switched in one step (not to the list): the force
-    // loop writes the first switched_.size() by slot, the rest into the overflow, merged after.
+    // Each force-loop thread appends to its own buffer (no shared counter: an atomic slot counter
+    // and the sort it needed made a 2-thread wave strip 1.8x slower than 1 thread); a static
+    // schedule hands thread t the blocks before thread t+1's, so the buffers joined in thread
+    // order are in contact order, as one thread would have written them. Padded to a cache line
+    // so that the threads' push_backs do not share one.
+    struct alignas(64) SwitchBuffer {
+        std::vector<Switched> list;
+    };
+    std::vector<SwitchBuffer> switched_by_thread_;
     std::vector<Switched> switched_;
-    std::vector<Switched> switched_overflow_;
     std::size_t n_switched_ = 0;
     double e_switch_pending_ = 0.0;  // [J] work the switching corrections do in the next step
     // CSR gather table: body b's contacts are gather_[offset_[b] .. offset_[b+1]), each entry
