@@ -13,6 +13,7 @@ add_library(demcal_core STATIC
   engine/timestep_estimate.cpp
   # scenes/: one file per scene (plain functions over plain Def/Result structs)
   scenes/scene_custom.cpp
+  scenes/morton_order.cpp
   scenes/placement_grid.cpp
   scenes/specimen.cpp
   scenes/specimen_cache.cpp

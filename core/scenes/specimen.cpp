@@ -31,6 +31,7 @@
 #include <fstream>
 #include <iterator>
 #include <list>
+#include <numeric>
 #include <memory>
 #include <mutex>
 #include <numbers>
@@ -42,6 +43,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/scenes/morton_order.h"
 #include "core/validation.h"
 #include "core/scenes/placement_grid.h"
 #include "core/scenes/genesis_scene.h"
@@ -54,6 +56,7 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 constexpr double initial_scale = 0.6;         // placement radii / final radii
+constexpr std::size_t renumber_min_disks = 16384;  // see Genesis::placement_order
 
 using check::num;
 using check::positive;
@@ -131,6 +134,7 @@ private:
     void place();
     void draw_radii(std::mt19937_64& rng);
     void scatter_disks(std::mt19937_64& rng);
+    std::vector<std::uint32_t> placement_order(const std::vector<double>& px, const std::vector<double>& py) const;
     void add_vessel();
     void grow();
     void set_stress(double budget_factor, double f0, double f1);
@@ -228,14 +232,13 @@ void Genesis::draw_radii(std::mt19937_64& rng) {
 
 // Random sequential addition at initial_scale of the target radii: up to 500 tries per disk for
 // a spot that overlaps no disk placed before; a disk that finds none is left overlapping (growth
-// pushes it out).
+// pushes it out). The disks then enter the world in placement_order().
 void Genesis::scatter_disks(std::mt19937_64& rng) {
     const double w = def_.width, h = def_.height;
     const std::size_t n = target_radius_.size();
     const double rmax = *std::max_element(target_radius_.begin(), target_radius_.end()) * initial_scale;
     PlacementGrid grid(w, h, 2.0 * rmax, def_.periodic_x, n);
-    Bodies& b = world_.bodies();
-    b.reserve(n);
+    std::vector<double> px(n), py(n);
     std::size_t forced = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const double r = target_radius_[i] * initial_scale;
@@ -248,10 +251,37 @@ void Genesis::scatter_disks(std::mt19937_64& rng) {
         }
         if (!ok) ++forced;
         grid.add(x, y, r);
-        const auto id = b.add(x, y, r, grain_density_);
-        b.local_damping[id] = def_.local_damping;
+        px[i] = x;
+        py[i] = y;
     }
     if (forced > 0) log(std::to_string(forced) + " disks placed with overlaps");
+
+    const std::vector<std::uint32_t> order = placement_order(px, py);
+    std::vector<double> radius(n);
+    Bodies& b = world_.bodies();
+    b.reserve(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::uint32_t i = order[k];
+        radius[k] = target_radius_[i];
+        const auto id = b.add(px[i], py[i], target_radius_[i] * initial_scale, grain_density_);
+        b.local_damping[id] = def_.local_damping;
+    }
+    target_radius_ = std::move(radius);
+}
+
+// The order in which the placed disks become bodies. Up to renumber_min_disks, the order of
+// placement: every specimen earlier versions generated is reproduced bit for bit. Above it, the
+// order of a Morton curve over cells of one mean diameter, so that a disk's contact partners are
+// near it in memory: placed at random, the partners of a 100 000-disk packing (tens of MB of
+// body and contact state) are cache misses, and genesis could not finish 100 000 disks in
+// 40 minutes. (A renumbering reorders every body's sum of contact forces, so it changes the bits
+// of a specimen, not its statistics; below the threshold the state fits the cache anyway.)
+std::vector<std::uint32_t> Genesis::placement_order(const std::vector<double>& px,
+                                                    const std::vector<double>& py) const {
+    if (px.size() > renumber_min_disks) return morton_order(px, py, d_mean_);
+    std::vector<std::uint32_t> order(px.size());
+    std::iota(order.begin(), order.end(), 0u);
+    return order;
 }
 
 // The vessel: frictionless walls of the particles' modulus; servo fields set in phase 4.

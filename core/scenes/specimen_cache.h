@@ -23,7 +23,8 @@ namespace demcal {
 
 // Bump when genesis or the file layout changes: invalidates every cached specimen.
 // 2: the secant radius servo and capped cycle budgets; body arrays in Bodies::for_each_array order.
-inline constexpr std::uint32_t genesis_version = 2;
+// 3: above 16 384 disks the bodies are numbered along a Morton curve (smaller specimens: as in 2).
+inline constexpr std::uint32_t genesis_version = 3;
 
 std::string specimen_cache_key(const SpecimenDef& def);
 std::string serialize_specimen(const Specimen& s, const std::string& key);

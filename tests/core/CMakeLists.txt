@@ -21,7 +21,7 @@ demcal_add_test(test_core_analysis SOURCES
   test_fits.cpp
   LIBS demcal_core)
 demcal_add_test(test_core_slow SOURCES test_energy_slow.cpp LIBS demcal_core LABELS slow)
-demcal_add_test(test_core_genesis SOURCES test_genesis.cpp LIBS demcal_core demcal_io)
+demcal_add_test(test_core_genesis SOURCES test_genesis.cpp test_morton_order.cpp LIBS demcal_core demcal_io)
 add_dependencies(test_core_genesis demcal-run)
 demcal_add_test(test_core_ucs SOURCES test_ucs.cpp LIBS demcal_core demcal_io ONE_PROCESS)
 demcal_add_test(test_core_switching SOURCES test_switching.cpp LIBS demcal_core)
