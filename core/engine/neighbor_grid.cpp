@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/engine/min_image.h"
+
 namespace demcal {
 
 namespace {
@@ -74,7 +76,7 @@ void sweep_stencil(const Bodies& b, const GridShape& g, double margin, const std
                    const std::vector<std::uint32_t>& sorted, std::vector<std::uint64_t>& pairs) {
     auto check = [&](std::uint32_t i, std::uint32_t j) {
         double dx = b.x[j] - b.x[i];
-        if (g.periodic) dx -= g.period * std::round(dx / g.period);
+        if (g.periodic) dx = min_image(dx, g.period);
         const double dy = b.y[j] - b.y[i];
         const double reach = b.radius[i] + b.radius[j] + margin;
         if (dx * dx + dy * dy < reach * reach) pairs.push_back(pair_key(i, j));

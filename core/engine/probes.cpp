@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "core/engine/min_image.h"
+
 namespace demcal {
 
 std::vector<std::uint32_t> bodies_in_circle(const World& world, Vec2 center, double radius) {
@@ -12,7 +14,7 @@ std::vector<std::uint32_t> bodies_in_circle(const World& world, Vec2 center, dou
         double dx = b.x[i] - center.x;
         if (periodic) {
             const double period = periodic->second - periodic->first;
-            dx -= period * std::round(dx / period);
+            dx = min_image(dx, period);
         }
         const double dy = b.y[i] - center.y;
         if (dx * dx + dy * dy <= radius * radius) out.push_back(i);

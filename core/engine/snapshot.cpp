@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/engine/min_image.h"
+
 namespace demcal {
 
 namespace {
@@ -12,10 +14,7 @@ double contact_force_magnitude(const ContactState& st) {
     return std::hypot(st.fn + st.fdn + st.pb_fn, st.fs + st.fds + st.pb_fs);
 }
 
-double min_image(double d, double period) {
-    if (period <= 0.0) return d;
-    return d - period * std::round(d / period);
-}
+double min_image_or_open(double d, double period) { return period <= 0.0 ? d : min_image(d, period); }
 
 }  // namespace
 
@@ -48,7 +47,7 @@ void fill_snapshot_from(const Bodies& b, const List& contacts, const std::vector
     out.dy.assign(n, 0.0);
     if (ref)
         for (std::size_t i = 0; i < n; ++i) {
-            out.dx[i] = min_image(b.x[i] - x_ref[i], period_x);
+            out.dx[i] = min_image_or_open(b.x[i] - x_ref[i], period_x);
             out.dy[i] = b.y[i] - y_ref[i];
         }
     out.contact_force.assign(n, 0.0);

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/engine/contact_kernel.h"
+#include "core/engine/min_image.h"
 #include "core/engine/plausibility.h"
 #include "core/error.h"
 
@@ -71,7 +72,7 @@ Vec2 World::separation(std::uint32_t i, std::uint32_t j) const {
     double dx = bodies_.x[j] - bodies_.x[i];
     if (settings_.periodic_x) {
         const double period = settings_.periodic_x->second - settings_.periodic_x->first;
-        dx -= period * std::round(dx / period);
+        dx = min_image(dx, period);
     }
     return {dx, bodies_.y[j] - bodies_.y[i]};
 }
@@ -500,7 +501,7 @@ void World::integrate(int threads) {
         if (periodic) {
             if (b.x[i] < lo || b.x[i] >= lo + period) b.x[i] -= period * std::floor((b.x[i] - lo) / period);
             ddx = b.x[i] - b.x_ref[i];
-            ddx -= period * std::round(ddx / period);
+            ddx = min_image(ddx, period);
         }
         const double ddy = b.y[i] - b.y_ref[i];
         max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
@@ -533,7 +534,7 @@ struct PairGeometry {
 inline void pair_geometry(const Bodies& b, std::uint32_t i, std::uint32_t j, bool periodic, double period,
                           double dt, bool at_rest, PairGeometry& g) {
     double dx = b.x[j] - b.x[i];
-    if (periodic) dx -= period * std::round(dx / period);
+    if (periodic) dx = min_image(dx, period);
     const double dy = b.y[j] - b.y[i];
     const double dist = std::sqrt(dx * dx + dy * dy);
     const double gap = dist - b.radius[i] - b.radius[j];

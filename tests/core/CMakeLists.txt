@@ -11,6 +11,7 @@ demcal_add_test(test_core_engine SOURCES
   test_contact_list.cpp
   test_timestep_estimate.cpp
   test_local_damping.cpp
+  test_min_image.cpp
   LIBS demcal_core)
 demcal_add_test(test_core_analysis SOURCES
   test_paper_formulas.cpp
