@@ -7,12 +7,45 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstring>
+#include <mutex>
 #include <stdexcept>
 #include <system_error>
 
 namespace demcal::server {
+
+namespace {
+
+// The pids of the last children started, for is_started_child (a ring: pids are reused only
+// after the kernel's pid space wraps, far more than 4 096 runs later).
+struct StartedChildren {
+    std::mutex mutex;
+    std::array<pid_t, 4096> ring{};
+    std::size_t next = 0;
+};
+
+StartedChildren& started_children() {
+    static StartedChildren s;
+    return s;
+}
+
+void note_started_child(pid_t pid) {
+    StartedChildren& s = started_children();
+    std::lock_guard lock(s.mutex);
+    s.ring[s.next++ % s.ring.size()] = pid;
+}
+
+}  // namespace
+
+bool is_started_child(pid_t pid) {
+    if (pid <= 0) return false;
+    StartedChildren& s = started_children();
+    std::lock_guard lock(s.mutex);
+    return std::find(s.ring.begin(), s.ring.end(), pid) != s.ring.end();
+}
 
 std::string ExitStatus::describe() const {
     if (exited) return "exit code " + std::to_string(code);
@@ -75,6 +108,7 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, const std::stri
         ::_exit(127);
     }
     pid_ = pid;
+    note_started_child(pid);
     // Also from this side, so the group exists before signal_group() can be called (the child's
     // own setpgid may not have run yet); EACCES once the child has exec'd is harmless.
     ::setpgid(pid, pid);

@@ -24,6 +24,11 @@ struct ExitStatus {
     std::string describe() const;  // "exit code 1" / "signal 11 (SIGSEGV)"
 };
 
+// True when `pid` is one this process started as a ChildProcess (of the last 4 096): the server
+// ignores a stop signal from its own runs (issue 15), and a run that signals and exits at once is
+// often reaped before /proc could name its parent.
+bool is_started_child(pid_t pid);
+
 class ChildProcess {
 public:
     // argv[0] is the program path. Throws std::system_error when the process cannot be started.

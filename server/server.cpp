@@ -20,6 +20,7 @@
 #include "server/router.h"
 #include "server/executor_local.h"
 #include "server/executor_slurm.h"
+#include "server/child_process.h"
 
 namespace demcal::server {
 
@@ -53,7 +54,8 @@ int wait_for_operator_stop(const sigset_t& set) {
         if (sig < 0) continue;  // EINTR
         const pid_t self = ::getpid();
         const bool from_user = info.si_code == SI_USER || info.si_code == SI_TKILL || info.si_code == SI_QUEUE;
-        if (from_user && info.si_pid != 0 && (info.si_pid == self || parent_of(info.si_pid) == self)) {
+        if (from_user && info.si_pid != 0 &&
+            (info.si_pid == self || is_started_child(info.si_pid) || parent_of(info.si_pid) == self)) {
             spdlog::error("signal {} from pid {} (this server or one of its runs) ignored", sig,
                           static_cast<long>(info.si_pid));
             continue;
