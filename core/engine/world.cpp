@@ -43,8 +43,8 @@ struct HotState {
 // threads' wake-up (passive waiting, runner/omp_wait_policy.h) and the serial stages around the
 // loop (switching corrections, walls, ledger) outweigh the split. Measured idle on 2 cores,
 // 1 vs 2 threads with the loop parallel: the standard wave strip (2 619 disks, ~6 000 contacts)
-// 21.5 vs 28.9 s; the bonded lattice, which has no switching, gains 1.27x at 7 500 contacts and
-// 1.39x at 30 000. The result is bit-identical either way.
+// 21.5 vs 28.9 s; the bonded lattice of bench_engine (only the contacts the pulse opens switch)
+// gains 1.27x at 7 500 contacts and 1.39x at 30 000. The result is bit-identical either way.
 constexpr std::size_t parallel_min = 8192;
 // The Verlet and local-damping loops do a few flops per body, less than a parallel region's
 // start and join for a few thousand disks (perf: a quarter of the 1 646-disk UCS step went to
