@@ -169,6 +169,8 @@ public:
     Vec2 synced_velocity(std::uint32_t i) const;
     double synced_omega(std::uint32_t i) const;
     std::uint64_t rebuild_count() const { return rebuilds_; }
+    // Contacts the last step's switching corrections handled (switched, or carrying a defect).
+    std::size_t switched_last_step() const { return n_switched_; }
     // Bytes held by the world's arrays (capacity), for the memory figures of the benchmarks.
     std::size_t memory_bytes() const;
     // Minimum-image separation x_j - x_i.

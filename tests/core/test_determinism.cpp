@@ -56,6 +56,11 @@ TEST(Determinism, OneAndTwoThreadsAreBitIdentical) {
     const World b = run_small(2);
     EXPECT_EQ(state_hash(a), state_hash(b));
     EXPECT_EQ(a.bond_counts().broken_tension, b.bond_counts().broken_tension);
+    // The run exercises the parallel force loop's per-thread lists of switched contacts: enough
+    // contacts for the loop to split, and contacts switching or carrying a defect at the end.
+    EXPECT_GT(a.contacts().size(), 8192u);
+    EXPECT_GT(a.switched_last_step(), 0u);
+    EXPECT_EQ(a.switched_last_step(), b.switched_last_step());
 }
 
 TEST(Determinism, LargeModelUsesEveryParallelLoopAndStaysBitIdentical) {
