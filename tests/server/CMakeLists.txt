@@ -4,6 +4,7 @@ find_package(SQLite3 REQUIRED)
 
 demcal_add_test(test_server_unit
   SOURCES test_job_store.cpp test_router.cpp test_target.cpp test_slurm_cli.cpp test_web.cpp
+    test_child_process.cpp
   LIBS demcal_server_lib demcal_client_lib)
 
 # Same protocol as demcal-run, behaviour chosen by the job's steps (see fake_runner.cpp).
