@@ -7,6 +7,7 @@
 
 #include "core/engine/contact_kernel.h"
 #include "core/engine/min_image.h"
+#include "core/engine/pair_geometry.h"
 #include "core/engine/plausibility.h"
 #include "core/error.h"
 
@@ -521,49 +522,6 @@ void World::detect() {
 
 namespace {
 
-// Geometry and kinematics of one ball-ball contact over the step: the first of the force
-// stage's two passes over a block of contacts (World::contact_forces).
-struct PairGeometry {
-    double dx, dy;    // [m] x_j - x_i (minimum image)
-    double gap;       // [m] surface gap (negative = overlap)
-    Vec2 n;           // unit normal from i to j
-    Vec2 r1;          // [m] x_c - x_i
-    ContactKinematics kin;
-};
-
-inline void pair_geometry(const Bodies& b, std::uint32_t i, std::uint32_t j, bool periodic, double period,
-                          double dt, bool at_rest, PairGeometry& g) {
-    double dx = b.x[j] - b.x[i];
-    if (periodic) dx = min_image(dx, period);
-    const double dy = b.y[j] - b.y[i];
-    const double dist = std::sqrt(dx * dx + dy * dy);
-    const double gap = dist - b.radius[i] - b.radius[j];
-    g.dx = dx;
-    g.dy = dy;
-    g.gap = gap;
-    const Vec2 n = dist > 0.0 ? Vec2{dx / dist, dy / dist} : Vec2{1.0, 0.0};
-    const Vec2 t = n.perp();
-    const Vec2 r1 = n * (b.radius[i] + 0.5 * gap);  // x_c - x_i
-    const Vec2 r2 = r1 - Vec2{dx, dy};              // x_c - x_j
-    g.n = n;
-    g.r1 = r1;
-    g.kin = ContactKinematics{};
-    g.kin.gap = gap;
-    g.kin.dt = dt;
-    if (at_rest) return;
-    const Vec2 v1{b.vx[i] - b.omega[i] * r1.y, b.vy[i] + b.omega[i] * r1.x};
-    const Vec2 v2{b.vx[j] - b.omega[j] * r2.y, b.vy[j] + b.omega[j] * r2.x};
-    const Vec2 vrel = v2 - v1;
-    // Exact change of the centre distance over the step: the centres moved by dt v, so
-    // |d_old|^2 = |d|^2 - 2 dt d.dv + dt^2 |dv|^2; written without cancellation.
-    const double ddx = dt * (b.vx[j] - b.vx[i]), ddy = dt * (b.vy[j] - b.vy[i]);
-    const double ox = dx - ddx, oy = dy - ddy;
-    const double dist_old = std::sqrt(ox * ox + oy * oy);
-    g.kin.d_dn = (ddx * ddx + ddy * ddy - 2.0 * (dx * ddx + dy * ddy)) / (dist_old + dist);
-    g.kin.d_ds = vrel.dot(t) * dt;
-    g.kin.d_theta = (b.omega[j] - b.omega[i]) * dt;
-}
-
 // The kernel on contact h (and its bond record, if bonded) with geometry g: loads the kernel's
 // views, runs it, writes the state back. Returns the resultant; fn_old is the linear normal
 // force before the update, was_touching the linear part's state before it.
@@ -598,17 +556,17 @@ inline ContactResultant advance_contact(ContactHot& h, BondRecord* bonds, Contac
     return r;
 }
 
-// Contacts per block of the force stage: the geometry of a block (80 B each) stays in L1
-// between the two passes.
-constexpr std::size_t force_block = 128;
+// Contacts per block of the force stage: the geometry of a block (pair_geometry.h, 144 B per
+// contact) stays in L1 between the two passes.
+constexpr std::size_t force_block = GeometryBlock::capacity;
 
 }  // namespace
 
 void World::contact_forces(int threads) {
-    // Two passes per block of contacts, then the gather. Splitting the geometry (two square
-    // roots, three divisions, the contact point's velocities) from the force law shortens the
-    // loop bodies, so the core overlaps more independent contacts; the arithmetic of each
-    // contact is the one of a single pass, in the same order, so the result is bit-identical.
+    // Two passes per block of contacts, then the gather. The geometry (two square roots, three
+    // divisions, the contact point's velocities) runs vectorised over the block
+    // (pair_geometry.h), then the force law contact by contact; the arithmetic of each contact
+    // is the one of a single scalar pass, in the same order, so the result is bit-identical.
     const Bodies& b = bodies_;
     const double dt = dt_;
     const std::size_t nc = contacts_.size();
@@ -629,17 +587,17 @@ void World::contact_forces(int threads) {
     // and join, not the work, was a quarter of the step. The barrier between the loops stays.
 #pragma omp parallel num_threads(threads) if (parallel)
     {
-    PairGeometry geo[force_block];
+    GeometryBlock geo;
     std::vector<Switched>& my_switched = switched_by_thread_[static_cast<std::size_t>(omp_thread())].list;
 #pragma omp for schedule(static) reduction(+ : broke)
     for (std::size_t blk = 0; blk < n_blocks; ++blk) {
         const std::size_t c0 = blk * force_block, c1 = std::min(nc, c0 + force_block);
-        for (std::size_t c = c0; c < c1; ++c)
-            pair_geometry(b, key_first(keys[c]), key_second(keys[c]), periodic, period, dt, at_rest_, geo[c - c0]);
+        gather_block(b, keys, c0, c1 - c0, periodic, period, geo);
+        block_geometry(geo, c1 - c0, dt, at_rest_);
         for (std::size_t c = c0; c < c1; ++c) {
-            const PairGeometry& g = geo[c - c0];
+            const std::size_t k = c - c0;
             ContactHot& h = hots[c];
-            if (g.gap > 0.0 && h.bond_state != BondState::bonded && !h.touching) {
+            if (geo.gap[k] > 0.0 && h.bond_state != BondState::bonded && !h.touching) {
                 h.fn = h.fs = h.fdn = h.fds = 0.0;
                 h.slipping = false;
                 out_fx_[c] = out_fy_[c] = out_t1_[c] = out_t2_[c] = 0.0;
@@ -647,17 +605,20 @@ void World::contact_forces(int threads) {
             }
             const bool was_touching = h.touching;
             const double fn_old = h.fn;
-            const ContactResultant r = advance_contact(h, bonds, colds[c], model, g.kin);
+            const ContactKinematics kin{geo.gap[k], geo.d_dn[k], geo.d_ds[k], geo.d_theta[k], dt};
+            const ContactResultant r = advance_contact(h, bonds, colds[c], model, kin);
             const bool switched = h.touching != was_touching;
+            const Vec2 n{geo.nx[k], geo.ny[k]};
             if ((switched || h.carried != 0.0f) && !at_rest_ && h.kn > 0.0)
-                record_switch(c, h, switched, fn_old, g.n, g.kin.d_dn, my_switched);
-            const Vec2 t = g.n.perp();
-            const Vec2 r2 = g.r1 - Vec2{g.dx, g.dy};  // x_c - x_j
-            const Vec2 f2 = g.n * r.fn + t * r.fs;
+                record_switch(c, h, switched, fn_old, n, kin.d_dn, my_switched);
+            const Vec2 t = n.perp();
+            const Vec2 r1{geo.r1x[k], geo.r1y[k]};
+            const Vec2 r2 = r1 - Vec2{geo.dx[k], geo.dy[k]};  // x_c - x_j
+            const Vec2 f2 = n * r.fn + t * r.fs;
             out_fx_[c] = f2.x;
             out_fy_[c] = f2.y;
             out_t2_[c] = r2.cross(f2) + r.moment;
-            out_t1_[c] = -g.r1.cross(f2) - r.moment;
+            out_t1_[c] = -r1.cross(f2) - r.moment;
             if (r.broke) ++broke;
         }
     }

@@ -12,6 +12,7 @@ demcal_add_test(test_core_engine SOURCES
   test_timestep_estimate.cpp
   test_local_damping.cpp
   test_min_image.cpp
+  test_pair_geometry.cpp
   LIBS demcal_core)
 demcal_add_test(test_core_analysis SOURCES
   test_paper_formulas.cpp

@@ -1,0 +1,68 @@
+#pragma once
+// Geometry and kinematics of a block of ball-ball contacts over one step: the first of the force
+// stage's two passes (World::contact_forces), in a form the compiler vectorises (issue 12).
+//
+// Design note. The profile of the bonded lattice (bench_engine scene (a)) put half of the force
+// stage in this pass, most of it waiting on the divider: per contact two square roots and three
+// divisions, in scalar code one at a time. IEEE square root and division are correctly rounded in
+// a vector lane as in a scalar register, so the same operations in the same order on 4 contacts
+// at once give the same bits. Hence two steps per block:
+//   gather_block    scalar: reads the two bodies of each contact (indexed loads, the periodic
+//                   minimum image with its branches) into the block's contiguous arrays;
+//   block_geometry  branch-free arithmetic over those arrays, built for AVX2 and for the baseline
+//                   ISA, chosen at run time (target_clones); no FMA in either (fma is not part of
+//                   the avx2 target), so both give the bits of the former scalar code.
+// Rejected: AVX-512 (Zen 4 splits 512-bit division into two halves: no gain over AVX2 here) and
+// hand-written intrinsics (the loop is short enough for the vectoriser, and one source serves
+// both ISAs).
+
+#include <cstddef>
+#include <cstdint>
+
+#include "core/engine/bodies.h"
+#include "core/engine/min_image.h"
+#include "core/engine/neighbor_grid.h"
+
+namespace demcal {
+
+struct GeometryBlock {
+    static constexpr std::size_t capacity = 128;
+    // inputs (gather_block)
+    double dx[capacity], dy[capacity];    // [m] x_j - x_i (minimum image)
+    double ri[capacity], rj[capacity];    // [m] radii
+    double vxi[capacity], vyi[capacity], vxj[capacity], vyj[capacity];  // [m/s]
+    double wi[capacity], wj[capacity];    // [rad/s]
+    // outputs (block_geometry)
+    double gap[capacity];                 // [m] surface gap at the end of the step
+    double nx[capacity], ny[capacity];    // unit normal from i to j ((1, 0) for coincident centres)
+    double r1x[capacity], r1y[capacity];  // [m] x_c - x_i
+    double d_dn[capacity];                // [m] exact change of the gap, positive when closing
+    double d_ds[capacity];                // [m] shear displacement increment along t = n turned +90°
+    double d_theta[capacity];             // [rad] (omega_j - omega_i) dt
+};
+
+// Loads contacts c0 .. c0 + n (n <= capacity) of the key list into block slots 0 .. n.
+inline void gather_block(const Bodies& b, const std::uint64_t* keys, std::size_t c0, std::size_t n,
+                         bool periodic, double period, GeometryBlock& g) {
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::uint32_t i = key_first(keys[c0 + k]), j = key_second(keys[c0 + k]);
+        double dx = b.x[j] - b.x[i];
+        if (periodic) dx = min_image(dx, period);
+        g.dx[k] = dx;
+        g.dy[k] = b.y[j] - b.y[i];
+        g.ri[k] = b.radius[i];
+        g.rj[k] = b.radius[j];
+        g.vxi[k] = b.vx[i];
+        g.vyi[k] = b.vy[i];
+        g.vxj[k] = b.vx[j];
+        g.vyj[k] = b.vy[j];
+        g.wi[k] = b.omega[i];
+        g.wj[k] = b.omega[j];
+    }
+}
+
+// Fills the outputs of slots 0 .. n from their inputs. at_rest: a force evaluation of the current
+// configuration without motion (every increment zero).
+void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest);
+
+}  // namespace demcal

@@ -1,0 +1,109 @@
+// block_geometry (core/engine/pair_geometry.h, vectorised) against the scalar formula of one
+// contact it replaced, bit for bit: on this machine the AVX2 build of the loop runs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "core/engine/pair_geometry.h"
+#include "core/engine/vec2.h"
+
+using namespace demcal;
+
+namespace {
+
+struct Reference {
+    double gap, nx, ny, r1x, r1y, d_dn, d_ds, d_theta;
+};
+
+// The former per-contact code (World's pair_geometry before issue 12's vectorisation).
+Reference scalar_geometry(const GeometryBlock& in, std::size_t k, double dt, bool at_rest) {
+    const double dx = in.dx[k], dy = in.dy[k];
+    const double dist = std::sqrt(dx * dx + dy * dy);
+    const double gap = dist - in.ri[k] - in.rj[k];
+    const Vec2 n = dist > 0.0 ? Vec2{dx / dist, dy / dist} : Vec2{1.0, 0.0};
+    const Vec2 t = n.perp();
+    const Vec2 r1 = n * (in.ri[k] + 0.5 * gap);
+    const Vec2 r2 = r1 - Vec2{dx, dy};
+    Reference out{gap, n.x, n.y, r1.x, r1.y, 0.0, 0.0, 0.0};
+    if (at_rest) return out;
+    const Vec2 v1{in.vxi[k] - in.wi[k] * r1.y, in.vyi[k] + in.wi[k] * r1.x};
+    const Vec2 v2{in.vxj[k] - in.wj[k] * r2.y, in.vyj[k] + in.wj[k] * r2.x};
+    const Vec2 vrel = v2 - v1;
+    const double ddx = dt * (in.vxj[k] - in.vxi[k]), ddy = dt * (in.vyj[k] - in.vyi[k]);
+    const double ox = dx - ddx, oy = dy - ddy;
+    const double dist_old = std::sqrt(ox * ox + oy * oy);
+    out.d_dn = (ddx * ddx + ddy * ddy - 2.0 * (dx * ddx + dy * ddy)) / (dist_old + dist);
+    out.d_ds = vrel.dot(t) * dt;
+    out.d_theta = (in.wj[k] - in.wi[k]) * dt;
+    return out;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void fill_random(GeometryBlock& g, std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> pos(-3e-3, 3e-3), rad(0.5e-3, 1.5e-3), vel(-2.0, 2.0),
+        spin(-500.0, 500.0);
+    for (std::size_t k = 0; k < GeometryBlock::capacity; ++k) {
+        g.dx[k] = pos(rng);
+        g.dy[k] = pos(rng);
+        g.ri[k] = rad(rng);
+        g.rj[k] = rad(rng);
+        g.vxi[k] = vel(rng);
+        g.vyi[k] = vel(rng);
+        g.vxj[k] = vel(rng);
+        g.vyj[k] = vel(rng);
+        g.wi[k] = spin(rng);
+        g.wj[k] = spin(rng);
+    }
+}
+
+void expect_block_matches(const GeometryBlock& g, std::size_t n, double dt, bool at_rest) {
+    for (std::size_t k = 0; k < n; ++k) {
+        const Reference r = scalar_geometry(g, k, dt, at_rest);
+        ASSERT_TRUE(same_bits(g.gap[k], r.gap)) << k;
+        ASSERT_TRUE(same_bits(g.nx[k], r.nx)) << k;
+        ASSERT_TRUE(same_bits(g.ny[k], r.ny)) << k;
+        ASSERT_TRUE(same_bits(g.r1x[k], r.r1x)) << k;
+        ASSERT_TRUE(same_bits(g.r1y[k], r.r1y)) << k;
+        ASSERT_TRUE(same_bits(g.d_dn[k], r.d_dn)) << k;
+        ASSERT_TRUE(same_bits(g.d_ds[k], r.d_ds)) << k;
+        ASSERT_TRUE(same_bits(g.d_theta[k], r.d_theta)) << k;
+    }
+}
+
+}  // namespace
+
+TEST(PairGeometry, VectorisedBlockEqualsTheScalarFormulaBitForBit) {
+    std::mt19937_64 rng(12);
+    GeometryBlock g;
+    for (int round = 0; round < 2000; ++round) {
+        fill_random(g, rng);
+        // every length of the last, partial block, and the full one
+        const std::size_t n = round % 2 ? GeometryBlock::capacity : 1 + static_cast<std::size_t>(round) % GeometryBlock::capacity;
+        const double dt = 1e-7 * (1.0 + round % 7);
+        block_geometry(g, n, dt, false);
+        expect_block_matches(g, n, dt, false);
+    }
+}
+
+TEST(PairGeometry, CoincidentCentresTakeTheXAxisAndRestIsStill) {
+    std::mt19937_64 rng(5);
+    GeometryBlock g;
+    fill_random(g, rng);
+    g.dx[3] = g.dy[3] = 0.0;         // coincident centres: n = (1, 0), no NaN
+    g.dx[7] = 1e-200, g.dy[7] = 0.0;  // the squares underflow: dist = 0 as well
+    block_geometry(g, GeometryBlock::capacity, 1e-7, false);
+    expect_block_matches(g, GeometryBlock::capacity, 1e-7, false);
+    EXPECT_EQ(g.nx[3], 1.0);
+    EXPECT_EQ(g.ny[3], 0.0);
+    EXPECT_EQ(g.nx[7], 1.0);
+    EXPECT_TRUE(std::isfinite(g.d_dn[3]));
+    // a force evaluation at rest: geometry, no increments
+    fill_random(g, rng);
+    block_geometry(g, 40, 1e-7, true);
+    expect_block_matches(g, 40, 1e-7, true);
+    EXPECT_EQ(g.d_dn[0], 0.0);
+    EXPECT_EQ(g.d_theta[39], 0.0);
+}
