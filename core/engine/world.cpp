@@ -257,11 +257,7 @@ void World::rebuild() {
     std::copy(b.y.begin(), b.y.end(), bodies_.y_ref.begin());
     max_disp_since_build_ = 0.0;
     wall_disp_since_build_ = 0.0;
-    build_gather_table();
-    out_fx_.resize(contacts_.size());
-    out_fy_.resize(contacts_.size());
-    out_t1_.resize(contacts_.size());
-    out_t2_.resize(contacts_.size());
+    gather_stale_ = true;
     ++rebuilds_;
     need_rebuild_ = false;
     compute_timestep();
@@ -285,6 +281,8 @@ void World::build_gather_table() {
     }
     for (std::size_t i = n; i > 0; --i) gather_offset_[i] = gather_offset_[i - 1];
     gather_offset_[0] = 0;
+    for (auto* v : {&out_fx_, &out_fy_, &out_t1_, &out_t2_}) v->resize(contacts_.size());
+    gather_stale_ = false;
 }
 
 void World::compute_timestep() {
@@ -406,11 +404,7 @@ bool World::install_bond(std::uint32_t i, std::uint32_t j, std::uint64_t seed) {
     const BondDef& bd = settings_.model.bond;
     bond_contact(contacts_, c, bd, bodies_.radius[i], bodies_.radius[j], rng);
     contacts_.repack_bonds();
-    build_gather_table();
-    out_fx_.resize(contacts_.size());
-    out_fy_.resize(contacts_.size());
-    out_t1_.resize(contacts_.size());
-    out_t2_.resize(contacts_.size());
+    gather_stale_ = true;
     compute_timestep();
     return true;
 }
@@ -580,6 +574,19 @@ void World::contact_forces(int threads) {
     const bool periodic = settings_.periodic_x.has_value();
     const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
     const bool parallel = threads > 1 && nc >= parallel_min;
+    // On one thread each contact adds its forces to its two bodies at once, in contact order:
+    // per body the additions of the gather below in the same order (the CSR table lists a
+    // body's contacts in contact order), from the same +0, so the same bits, without the slots
+    // (32 B per contact written and read back) and the table. A contact that carries no force
+    // adds nothing: a sum that starts at +0 is never -0, so a +-0 term would not change it.
+    Bodies& sums = bodies_;
+    if (!parallel) {
+        std::fill(sums.fx.begin(), sums.fx.end(), 0.0);
+        std::fill(sums.fy.begin(), sums.fy.end(), 0.0);
+        std::fill(sums.torque.begin(), sums.torque.end(), 0.0);
+    } else if (gather_stale_) {
+        build_gather_table();
+    }
     if (switched_by_thread_.size() < static_cast<std::size_t>(std::max(1, threads)))
         switched_by_thread_.resize(static_cast<std::size_t>(std::max(1, threads)));
     for (SwitchBuffer& buf : switched_by_thread_) buf.list.clear();
@@ -600,7 +607,7 @@ void World::contact_forces(int threads) {
             if (geo.gap[k] > 0.0 && h.bond_state != BondState::bonded && !h.touching) {
                 h.fn = h.fs = h.fdn = h.fds = 0.0;
                 h.slipping = false;
-                out_fx_[c] = out_fy_[c] = out_t1_[c] = out_t2_[c] = 0.0;
+                if (parallel) out_fx_[c] = out_fy_[c] = out_t1_[c] = out_t2_[c] = 0.0;
                 continue;
             }
             const bool was_touching = h.touching;
@@ -615,14 +622,25 @@ void World::contact_forces(int threads) {
             const Vec2 r1{geo.r1x[k], geo.r1y[k]};
             const Vec2 r2 = r1 - Vec2{geo.dx[k], geo.dy[k]};  // x_c - x_j
             const Vec2 f2 = n * r.fn + t * r.fs;
-            out_fx_[c] = f2.x;
-            out_fy_[c] = f2.y;
-            out_t2_[c] = r2.cross(f2) + r.moment;
-            out_t1_[c] = -r1.cross(f2) - r.moment;
+            const double t2 = r2.cross(f2) + r.moment, t1 = -r1.cross(f2) - r.moment;
+            if (parallel) {
+                out_fx_[c] = f2.x;
+                out_fy_[c] = f2.y;
+                out_t2_[c] = t2;
+                out_t1_[c] = t1;
+            } else {
+                const std::uint32_t i = key_first(keys[c]), j = key_second(keys[c]);
+                sums.fx[i] -= f2.x;
+                sums.fy[i] -= f2.y;
+                sums.torque[i] += t1;
+                sums.fx[j] += f2.x;
+                sums.fy[j] += f2.y;
+                sums.torque[j] += t2;
+            }
             if (r.broke) ++broke;
         }
     }
-    gather_forces();
+    if (parallel) gather_forces();
     }  // omp parallel
     if (broke > 0) bonds_broke_ = true;
     // joined in thread order = contact order (see SwitchBuffer)

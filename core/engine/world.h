@@ -17,7 +17,8 @@
 //   half the margin. Bonded pairs stay in the list whatever their distance.
 // - Determinism: contact forces are computed in parallel into per-contact slots and gathered
 //   per body in a fixed order (a CSR table built with the list), so the result is bit-identical
-//   for any thread count. Energy sums are serial at record time.
+//   for any thread count; on one thread each contact adds to its bodies directly, in that same
+//   order (no slots). Energy sums are serial at record time.
 // - No heap allocation in the step loop once the buffers have grown to their working size
 //   (rebuilds reuse capacity).
 // - Rejected: per-thread force buffers (non-deterministic summation order), linked cells with
@@ -249,8 +250,11 @@ private:
     double e_switch_pending_ = 0.0;  // [J] work the switching corrections do in the next step
     // CSR gather table: body b's contacts are gather_[offset_[b] .. offset_[b+1]), each entry
     // (contact index << 1) | side, side 1 = the body is piece 2
+    // and the slots out_* it reads; built (and the slots sized) for the first parallel force
+    // stage after the contact list changed: a run on one thread needs neither.
     std::vector<std::uint32_t> gather_offset_;
     std::vector<std::uint32_t> gather_;
+    bool gather_stale_ = true;
 
     // constrained DOFs, for the boundary work: force of the material on them (previous step)
     std::vector<std::uint32_t> constrained_;
