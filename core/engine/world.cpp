@@ -25,6 +25,13 @@ int omp_thread() {
     return 0;
 #endif
 }
+int omp_team() {
+#ifdef DEMCAL_HAVE_OPENMP
+    return omp_get_num_threads();
+#else
+    return 1;
+#endif
+}
 
 // The kernel's views of a ball-ball contact (contact_kernel.h): locals the loop fills from the
 // compact records (contact_store.h) and writes back; the bond members only for a bonded one.
@@ -257,32 +264,10 @@ void World::rebuild() {
     std::copy(b.y.begin(), b.y.end(), bodies_.y_ref.begin());
     max_disp_since_build_ = 0.0;
     wall_disp_since_build_ = 0.0;
-    gather_stale_ = true;
+    owner_team_ = 0;  // the contact list changed
     ++rebuilds_;
     need_rebuild_ = false;
     compute_timestep();
-}
-
-void World::build_gather_table() {
-    const std::size_t n = bodies_.size();
-    gather_offset_.assign(n + 1, 0);
-    for (auto k : contacts_.key) {
-        ++gather_offset_[key_first(k) + 1];
-        ++gather_offset_[key_second(k) + 1];
-    }
-    for (std::size_t i = 0; i < n; ++i) gather_offset_[i + 1] += gather_offset_[i];
-    gather_.resize(gather_offset_[n]);
-    // fill in contact order; a cursor per body (reuse kn_sum_ storage would alias doubles, so
-    // the cursor is the offset table shifted by one, restored afterwards)
-    for (std::size_t c = 0; c < contacts_.size(); ++c) {
-        const auto i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
-        gather_[gather_offset_[i]++] = static_cast<std::uint32_t>(c << 1);
-        gather_[gather_offset_[j]++] = static_cast<std::uint32_t>((c << 1) | 1u);
-    }
-    for (std::size_t i = n; i > 0; --i) gather_offset_[i] = gather_offset_[i - 1];
-    gather_offset_[0] = 0;
-    for (auto* v : {&out_fx_, &out_fy_, &out_t1_, &out_t2_}) v->resize(contacts_.size());
-    gather_stale_ = false;
 }
 
 void World::compute_timestep() {
@@ -404,7 +389,7 @@ bool World::install_bond(std::uint32_t i, std::uint32_t j, std::uint64_t seed) {
     const BondDef& bd = settings_.model.bond;
     bond_contact(contacts_, c, bd, bodies_.radius[i], bodies_.radius[j], rng);
     contacts_.repack_bonds();
-    gather_stale_ = true;
+    owner_team_ = 0;  // the contact list changed
     compute_timestep();
     return true;
 }
@@ -557,15 +542,26 @@ constexpr std::size_t force_block = GeometryBlock::capacity;
 }  // namespace
 
 void World::contact_forces(int threads) {
-    // Two passes per block of contacts, then the gather. The geometry (two square roots, three
-    // divisions, the contact point's velocities) runs vectorised over the block
-    // (pair_geometry.h), then the force law contact by contact; the arithmetic of each contact
-    // is the one of a single scalar pass, in the same order, so the result is bit-identical.
+    // Two passes per block of contacts. The geometry (two square roots, three divisions, the
+    // contact point's velocities) runs vectorised over the block (pair_geometry.h), then the
+    // force law contact by contact; the arithmetic of each contact is the one of a single scalar
+    // pass, in the same order, so the result is bit-identical.
+    //
+    // Sums per body (design note). Each contact adds its force to its two bodies as soon as it
+    // is computed, contact by contact: so a body's sum is the fold of its contacts' terms in
+    // contact order from +0, whatever the thread count. Thread t owns a contiguous range of
+    // blocks; a body all of whose contacts lie in one thread's range is added to by that thread
+    // only, directly; the few bodies on the seams between ranges (force_owner_ == shared_body)
+    // get their terms appended to the thread's list instead, and the lists are added after the
+    // loop in thread order, which is contact order. A contact that carries no force adds nothing:
+    // a sum that starts at +0 is never -0, so a +-0 term would not change it. (The former
+    // per-contact slots and the CSR gather over them cost 36 B per contact, written and read
+    // back every step.) a - b is added as a + (-b): the same bits.
     const Bodies& b = bodies_;
+    Bodies& sums = bodies_;
     const double dt = dt_;
-    const std::size_t nc = contacts_.size();
+    const std::size_t nc = contacts_.size(), nb = b.size();
     const std::size_t n_blocks = (nc + force_block - 1) / force_block;
-    int broke = 0;
     const std::uint64_t* keys = contacts_.key.data();
     ContactHot* hots = contacts_.hot.data();
     ContactCold* colds = contacts_.cold.data();
@@ -574,79 +570,108 @@ void World::contact_forces(int threads) {
     const bool periodic = settings_.periodic_x.has_value();
     const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
     const bool parallel = threads > 1 && nc >= parallel_min;
-    // On one thread each contact adds its forces to its two bodies at once, in contact order:
-    // per body the additions of the gather below in the same order (the CSR table lists a
-    // body's contacts in contact order), from the same +0, so the same bits, without the slots
-    // (32 B per contact written and read back) and the table. A contact that carries no force
-    // adds nothing: a sum that starts at +0 is never -0, so a +-0 term would not change it.
-    Bodies& sums = bodies_;
-    if (!parallel) {
-        std::fill(sums.fx.begin(), sums.fx.end(), 0.0);
-        std::fill(sums.fy.begin(), sums.fy.end(), 0.0);
-        std::fill(sums.torque.begin(), sums.torque.end(), 0.0);
-    } else if (gather_stale_) {
-        build_gather_table();
+    const std::size_t team_max = parallel ? static_cast<std::size_t>(threads) : 1;
+    if (scratch_.size() < team_max) scratch_.resize(team_max);
+    for (ForceScratch& s : scratch_) {
+        s.switched.clear();
+        s.shared.clear();
+        s.broke = 0;
     }
-    if (switched_by_thread_.size() < static_cast<std::size_t>(std::max(1, threads)))
-        switched_by_thread_.resize(static_cast<std::size_t>(std::max(1, threads)));
-    for (SwitchBuffer& buf : switched_by_thread_) buf.list.clear();
-    // One parallel region for both loops: on small models (the UCS specimen) the threads' start
-    // and join, not the work, was a quarter of the step. The barrier between the loops stays.
+    // The sums start at +0 (serial: a memset, cheaper than a barrier); the owners are built for
+    // the team asked for, before the region, so that the loop starts without a barrier.
+    std::fill(sums.fx.begin(), sums.fx.end(), 0.0);
+    std::fill(sums.fy.begin(), sums.fy.end(), 0.0);
+    std::fill(sums.torque.begin(), sums.torque.end(), 0.0);
+    const int team_asked = static_cast<int>(team_max);
+    if (team_asked > 1 && (owner_team_ != team_asked || force_owner_.size() != nb)) build_force_owners(team_asked, n_blocks);
+    // One parallel region for all of it: on small models the threads' start and join, not the
+    // work, was a quarter of the step.
 #pragma omp parallel num_threads(threads) if (parallel)
     {
-    GeometryBlock geo;
-    std::vector<Switched>& my_switched = switched_by_thread_[static_cast<std::size_t>(omp_thread())].list;
-#pragma omp for schedule(static) reduction(+ : broke)
-    for (std::size_t blk = 0; blk < n_blocks; ++blk) {
-        const std::size_t c0 = blk * force_block, c1 = std::min(nc, c0 + force_block);
-        gather_block(b, keys, c0, c1 - c0, periodic, period, geo);
-        block_geometry(geo, c1 - c0, dt, at_rest_);
-        for (std::size_t c = c0; c < c1; ++c) {
-            const std::size_t k = c - c0;
-            ContactHot& h = hots[c];
-            if (geo.gap[k] > 0.0 && h.bond_state != BondState::bonded && !h.touching) {
-                h.fn = h.fs = h.fdn = h.fds = 0.0;
-                h.slipping = false;
-                if (parallel) out_fx_[c] = out_fy_[c] = out_t1_[c] = out_t2_[c] = 0.0;
-                continue;
-            }
-            const bool was_touching = h.touching;
-            const double fn_old = h.fn;
-            const ContactKinematics kin{geo.gap[k], geo.d_dn[k], geo.d_ds[k], geo.d_theta[k], dt};
-            const ContactResultant r = advance_contact(h, bonds, colds[c], model, kin);
-            const bool switched = h.touching != was_touching;
-            const Vec2 n{geo.nx[k], geo.ny[k]};
-            if ((switched || h.carried != 0.0f) && !at_rest_ && h.kn > 0.0)
-                record_switch(c, h, switched, fn_old, n, kin.d_dn, my_switched);
-            const Vec2 t = n.perp();
-            const Vec2 r1{geo.r1x[k], geo.r1y[k]};
-            const Vec2 r2 = r1 - Vec2{geo.dx[k], geo.dy[k]};  // x_c - x_j
-            const Vec2 f2 = n * r.fn + t * r.fs;
-            const double t2 = r2.cross(f2) + r.moment, t1 = -r1.cross(f2) - r.moment;
-            if (parallel) {
-                out_fx_[c] = f2.x;
-                out_fy_[c] = f2.y;
-                out_t2_[c] = t2;
-                out_t1_[c] = t1;
+    // A team smaller than asked (a runtime thread limit) has no owner table: its first thread
+    // does all the work, as one thread would.
+    const bool full_team = omp_team() == team_asked;
+    const int team = full_team ? team_asked : 1;
+    const auto me = static_cast<std::size_t>(omp_thread());
+    if (full_team || me == 0) {
+        ForceScratch& mine = scratch_[me];
+        const std::uint16_t* owner = force_owner_.data();
+        auto add = [&](std::uint32_t body, double fx, double fy, double tq) {
+            if (team == 1 || owner[body] == me) {
+                sums.fx[body] += fx;
+                sums.fy[body] += fy;
+                sums.torque[body] += tq;
             } else {
-                const std::uint32_t i = key_first(keys[c]), j = key_second(keys[c]);
-                sums.fx[i] -= f2.x;
-                sums.fy[i] -= f2.y;
-                sums.torque[i] += t1;
-                sums.fx[j] += f2.x;
-                sums.fy[j] += f2.y;
-                sums.torque[j] += t2;
+                mine.shared.push_back({body, fx, fy, tq});
             }
-            if (r.broke) ++broke;
+        };
+        GeometryBlock geo;
+        const auto t = static_cast<std::size_t>(team);
+        for (std::size_t blk = n_blocks * me / t; blk < n_blocks * (me + 1) / t; ++blk) {
+            const std::size_t c0 = blk * force_block, c1 = std::min(nc, c0 + force_block);
+            gather_block(b, keys, c0, c1 - c0, periodic, period, geo);
+            block_geometry(geo, c1 - c0, dt, at_rest_);
+            for (std::size_t c = c0; c < c1; ++c) {
+                const std::size_t k = c - c0;
+                ContactHot& h = hots[c];
+                if (geo.gap[k] > 0.0 && h.bond_state != BondState::bonded && !h.touching) {
+                    h.fn = h.fs = h.fdn = h.fds = 0.0;
+                    h.slipping = false;
+                    continue;
+                }
+                const bool was_touching = h.touching;
+                const double fn_old = h.fn;
+                const ContactKinematics kin{geo.gap[k], geo.d_dn[k], geo.d_ds[k], geo.d_theta[k], dt};
+                const ContactResultant r = advance_contact(h, bonds, colds[c], model, kin);
+                const bool switched = h.touching != was_touching;
+                const Vec2 n{geo.nx[k], geo.ny[k]};
+                if ((switched || h.carried != 0.0f) && !at_rest_ && h.kn > 0.0)
+                    record_switch(c, h, switched, fn_old, n, kin.d_dn, mine.switched);
+                const Vec2 tangent = n.perp();
+                const Vec2 r1{geo.r1x[k], geo.r1y[k]};
+                const Vec2 r2 = r1 - Vec2{geo.dx[k], geo.dy[k]};  // x_c - x_j
+                const Vec2 f2 = n * r.fn + tangent * r.fs;
+                add(key_first(keys[c]), -f2.x, -f2.y, -r1.cross(f2) - r.moment);
+                add(key_second(keys[c]), f2.x, f2.y, r2.cross(f2) + r.moment);
+                if (r.broke) ++mine.broke;
+            }
         }
     }
-    if (parallel) gather_forces();
     }  // omp parallel
-    if (broke > 0) bonds_broke_ = true;
-    // joined in thread order = contact order (see SwitchBuffer)
+    // the seams, and the switched contacts, joined in thread order = contact order
     switched_.clear();
-    for (const SwitchBuffer& buf : switched_by_thread_) switched_.insert(switched_.end(), buf.list.begin(), buf.list.end());
+    n_seam_terms_ = 0;
+    for (const ForceScratch& s : scratch_) {
+        n_seam_terms_ += s.shared.size();
+        for (const SharedForce& e : s.shared) {
+            sums.fx[e.body] += e.fx;
+            sums.fy[e.body] += e.fy;
+            sums.torque[e.body] += e.torque;
+        }
+        switched_.insert(switched_.end(), s.switched.begin(), s.switched.end());
+        if (s.broke > 0) bonds_broke_ = true;
+    }
     n_switched_ = switched_.size();
+}
+
+void World::build_force_owners(int team, std::size_t n_blocks) {
+    // The partition of contact_forces: thread t gets blocks [n_blocks t / team, n_blocks (t+1) /
+    // team). A body touched from two ranges is a seam body.
+    constexpr std::uint16_t none = shared_body - 1;
+    force_owner_.assign(bodies_.size(), none);
+    const std::size_t nc = contacts_.size(), t_count = static_cast<std::size_t>(team);
+    for (std::size_t t = 0; t < t_count; ++t) {
+        const std::size_t c0 = n_blocks * t / t_count * force_block;
+        const std::size_t c1 = std::min(nc, n_blocks * (t + 1) / t_count * force_block);
+        for (std::size_t c = c0; c < c1; ++c) {
+            for (const std::uint32_t body : {key_first(contacts_.key[c]), key_second(contacts_.key[c])}) {
+                std::uint16_t& o = force_owner_[body];
+                if (o == none) o = static_cast<std::uint16_t>(t);
+                else if (o != t) o = shared_body;
+            }
+        }
+    }
+    owner_team_ = team;
 }
 
 void World::record_switch(std::size_t c, ContactHot& h, bool switched, double fn_old, Vec2 n, double d_dn,
@@ -670,34 +695,6 @@ void World::record_switch(std::size_t c, ContactHot& h, bool switched, double fn
     out.push_back({static_cast<std::uint32_t>(c), i, j, defect, d_central, 0.0, nc, dt_ * dt_ * w});
 }
 
-void World::gather_forces() {
-    // Called inside the force stage's parallel region: each body sums its contacts' slots in the
-    // fixed order of the CSR table, so the sums do not depend on the thread count.
-    Bodies& b = bodies_;
-    const std::size_t nb = b.size();
-    const std::uint32_t* off = gather_offset_.data();
-    const std::uint32_t* g = gather_.data();
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < nb; ++i) {
-        double fx = 0.0, fy = 0.0, tq = 0.0;
-        for (std::uint32_t e = off[i]; e < off[i + 1]; ++e) {
-            const std::uint32_t c = g[e] >> 1;
-            if (g[e] & 1u) {
-                fx += out_fx_[c];
-                fy += out_fy_[c];
-                tq += out_t2_[c];
-            } else {
-                fx -= out_fx_[c];
-                fy -= out_fy_[c];
-                tq += out_t1_[c];
-            }
-        }
-        b.fx[i] = fx;
-        b.fy[i] = fy;
-        b.torque[i] = tq;
-    }
-}
-
 void World::switch_corrections() {
     // Energy-consistent switching of the linear spring (physics notes in README, "Switching").
     // In the leapfrog energy (energy()) every force F^n works over the centred displacement
@@ -715,7 +712,7 @@ void World::switch_corrections() {
     if (n_switched_ == 0) return;
     const auto by_contact = [](const Switched& a, const Switched& b) { return a.contact < b.contact; };
     const auto first = switched_.begin(), last = first + static_cast<long>(n_switched_);
-    // contact order by construction (SwitchBuffer); the check costs one pass over a few hundred
+    // contact order by construction (ForceScratch); the check costs one pass over a few hundred
     if (!std::is_sorted(first, last, by_contact)) std::sort(first, last, by_contact);
     Bodies& b = bodies_;
     const double dt = dt_;
@@ -1005,12 +1002,11 @@ std::size_t World::memory_bytes() const {
     const Bodies& b = bodies_;
     std::size_t n = 0;
     b.for_each_array([&](const auto& v) { n += bytes(v); });
-    for (const auto* v : {&out_fx_, &out_fy_, &out_t1_, &out_t2_}) n += bytes(*v);
     n += contacts_.memory_bytes();
     n += bytes(wall_contacts_.key) + bytes(wall_contacts_.config) + bytes(wall_contacts_.state);
     n += bytes(switched_) + bytes(constrained_);
-    for (const SwitchBuffer& buf : switched_by_thread_) n += bytes(buf.list);
-    n += bytes(candidates_) + bytes(fresh_) + bytes(gather_) + bytes(gather_offset_);
+    for (const ForceScratch& s : scratch_) n += bytes(s.switched) + bytes(s.shared);
+    n += bytes(candidates_) + bytes(fresh_) + bytes(force_owner_);
     return n;
 }
 

@@ -15,14 +15,16 @@
 // - Contacts are found on a cell grid with a Verlet margin: every pair closer than `margin` is a
 //   candidate and keeps its state; the list is rebuilt only when some body has moved more than
 //   half the margin. Bonded pairs stay in the list whatever their distance.
-// - Determinism: contact forces are computed in parallel into per-contact slots and gathered
-//   per body in a fixed order (a CSR table built with the list), so the result is bit-identical
-//   for any thread count; on one thread each contact adds to its bodies directly, in that same
-//   order (no slots). Energy sums are serial at record time.
+// - Determinism: every body's contact forces are summed in contact order, on any thread count
+//   (contact_forces: each thread owns a contiguous range of contacts and adds directly to the
+//   bodies only it touches; the seam bodies' terms are added after the loop, in order), so the
+//   result is bit-identical for any thread count. Energy sums are serial at record time.
 // - No heap allocation in the step loop once the buffers have grown to their working size
 //   (rebuilds reuse capacity).
-// - Rejected: per-thread force buffers (non-deterministic summation order), linked cells with
-//   pointers (poor locality), full O(N^2) search.
+// - Rejected: per-thread force buffers summed at the end (a summation order that depends on the
+//   thread count), per-contact force slots gathered per body through a table (the former design:
+//   36 B per contact written and read back every step), linked cells with pointers (poor
+//   locality), full O(N^2) search.
 
 #include <cstdint>
 #include <optional>
@@ -172,6 +174,9 @@ public:
     std::uint64_t rebuild_count() const { return rebuilds_; }
     // Contacts the last step's switching corrections handled (switched, or carrying a defect).
     std::size_t switched_last_step() const { return n_switched_; }
+    // Force terms of seam bodies (touched from two threads' contact ranges) the last force stage
+    // added after its loop (0 on one thread).
+    std::size_t seam_terms_last_step() const { return n_seam_terms_; }
     // Bytes held by the world's arrays (capacity), for the memory figures of the benchmarks.
     std::size_t memory_bytes() const;
     // Minimum-image separation x_j - x_i.
@@ -187,7 +192,7 @@ private:
     void integrate(int threads);
     void detect();
     void contact_forces(int threads);
-    void gather_forces();  // part of contact_forces, inside its parallel region
+    void build_force_owners(int team, std::size_t n_blocks);  // part of contact_forces
     struct Switched;
     void record_switch(std::size_t c, ContactHot& h, bool switched, double fn_old, Vec2 n, double d_dn,
                        std::vector<Switched>& out) const;  // ditto
@@ -199,7 +204,6 @@ private:
 
     void rebuild();
     void evaluate_at_rest();
-    void build_gather_table();
     void compute_timestep();
     void wrap_periodic(std::uint32_t i);
     // Mass a contact's dashpot sees for body i [kg]: +inf when every DOF is fixed.
@@ -223,8 +227,6 @@ private:
     std::vector<std::uint64_t> candidates_;
     NeighborGrid grid_;
 
-    // per-contact resultants from the force stage: force on piece 2 (x, y), torques on 1 and 2
-    std::vector<double> out_fx_, out_fy_, out_t1_, out_t2_;
     // contacts whose linear spring closed or opened in this step, in contact order: contact
     // index, energy defect [J], central normal displacement of the step [m]
     struct Switched {
@@ -236,26 +238,31 @@ private:
         Vec2 n;     // unit normal from the end-of-step positions (fixed during the corrections)
         double mu;  // dt^2 (1/m_i + 1/m_j) along n, free DOFs only
     };
-    // Each force-loop thread appends to its own buffer (no shared counter: an atomic slot counter
-    // and the sort it needed made a 2-thread wave strip 1.8x slower than 1 thread); a static
-    // schedule hands thread t the blocks before thread t+1's, so the buffers joined in thread
-    // order are in contact order, as one thread would have written them. Padded to a cache line
-    // so that the threads' push_backs do not share one.
-    struct alignas(64) SwitchBuffer {
-        std::vector<Switched> list;
+    // A force-stage term for a seam body (contact_forces), to be added after the loop.
+    struct SharedForce {
+        std::uint32_t body;
+        double fx, fy, torque;  // [N], [N m], signed: added
     };
-    std::vector<SwitchBuffer> switched_by_thread_;
+    // Each force-loop thread appends to its own lists (no shared counter: an atomic slot counter
+    // and the sort it needed made a 2-thread wave strip 1.8x slower than 1 thread); thread t's
+    // contacts come before thread t+1's, so the lists joined in thread order are in contact
+    // order, as one thread would have written them. Padded to a cache line so that the threads'
+    // push_backs do not share one.
+    struct alignas(64) ForceScratch {
+        std::vector<Switched> switched;
+        std::vector<SharedForce> shared;
+        int broke = 0;  // bonds broken in this step
+    };
+    std::vector<ForceScratch> scratch_;
+    // Per body, the force-stage thread that adds its contact forces (for a team of owner_team_
+    // threads; 0 = not built since the contact list changed), or shared_body for a seam body.
+    static constexpr std::uint16_t shared_body = 0xffff;
+    std::vector<std::uint16_t> force_owner_;
+    int owner_team_ = 0;
     std::vector<Switched> switched_;
     std::size_t n_switched_ = 0;
+    std::size_t n_seam_terms_ = 0;
     double e_switch_pending_ = 0.0;  // [J] work the switching corrections do in the next step
-    // CSR gather table: body b's contacts are gather_[offset_[b] .. offset_[b+1]), each entry
-    // (contact index << 1) | side, side 1 = the body is piece 2
-    // and the slots out_* it reads; built (and the slots sized) for the first parallel force
-    // stage after the contact list changed: a run on one thread needs neither.
-    std::vector<std::uint32_t> gather_offset_;
-    std::vector<std::uint32_t> gather_;
-    bool gather_stale_ = true;
-
     // constrained DOFs, for the boundary work: force of the material on them (previous step)
     std::vector<std::uint32_t> constrained_;
     std::vector<double> constrained_fx_prev_, constrained_fy_prev_, constrained_t_prev_;

@@ -5,7 +5,9 @@
 
 #include <cstdint>
 #include <cstring>
+#include <algorithm>
 #include <iostream>
+#include <random>
 
 #include "tests/core/world_fixture.h"
 
@@ -81,6 +83,38 @@ TEST(Determinism, LargeModelUsesEveryParallelLoopAndStaysBitIdentical) {
     ASSERT_GT(a.bodies().size(), 16384u);
     EXPECT_EQ(state_hash(a), state_hash(b));
     EXPECT_GT(a.energy().local_damping, 0.0);
+}
+
+TEST(Determinism, RandomBodyNumberingSplitsAcrossThreadsBitIdentically) {
+    // Bodies numbered at random (as genesis numbers a specimen below 16 384 disks): most bodies
+    // have contacts in both threads' ranges of the force loop, so their terms go through the
+    // seam lists (World::contact_forces). 1, 2 and 3 threads: the same bits.
+    auto run = [](int threads, std::size_t* seam_terms) {
+        CustomDef d = bonded_lattice(60, 60, 1e-3, 1e-4, 5e-2, 42);
+        d.model.linear.dp_nratio = 0.2;
+        d.model.bond.pb_ten = 5e6;  // some bonds break, most hold
+        d.model.bond.pb_coh = 1e7;
+        std::mt19937_64 rng(9);
+        std::shuffle(d.disks.begin(), d.disks.end(), rng);
+        World w = build_world(d);
+        RunContext ctx;
+        ctx.threads = threads;
+        w.run(300, ctx);
+        if (seam_terms) *seam_terms = w.seam_terms_last_step();
+        std::cout << "[ report ] " << threads << " threads: " << w.contacts_touching() << " touching of "
+                  << w.contacts().size() << " contacts, " << w.bond_counts().intact << " bonds, "
+                  << w.seam_terms_last_step() << " seam terms\n";
+        return w;
+    };
+    std::size_t seams2 = 0, seams1 = 0;
+    const World a = run(1, &seams1);
+    const World b = run(2, &seams2);
+    const World c = run(3, nullptr);
+    EXPECT_EQ(state_hash(a), state_hash(b));
+    EXPECT_EQ(state_hash(a), state_hash(c));
+    EXPECT_GT(a.bond_counts().broken_tension + a.bond_counts().broken_shear, 0u);
+    EXPECT_EQ(seams1, 0u);
+    EXPECT_GT(seams2, a.contacts().size() / 4);  // the seam path carries real work
 }
 
 TEST(Determinism, SmallBondedRunReproducesRecordedHash) {
