@@ -17,8 +17,12 @@
 // far less with the other load than the wall-clock rate does.
 //
 // (c) runs at 10 k and 100 k, the old lattice at 100 k only.
+// Best of `repeats`: the VM's speed drifts by up to a third within minutes (LAMMPS's own figure
+// for the same input read 6.0, 9.4 and 6.4e6 p-steps/s in three runs a minute apart), so each
+// case runs `repeats` times in turn and the fastest run is kept; "slowest" prints the spread.
 // Usage: bench_engine [max_disks (default 1000000)] [work per case, particle-steps (default 1e8)]
-//                     [only this scene, e.g. bonded_lattice (for profiling)]
+//                     [only this scene, e.g. bonded_lattice (for profiling), or "all"]
+//                     [repeats (default 3)]
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -160,6 +164,7 @@ struct Figures {
     double cpu_ns_per_particle_step = 0.0;
     double steps = 0.0, particle_steps_per_s = 0.0, contact_updates_per_s = 0.0,
            bond_updates_per_s = 0.0, bytes_per_disk = 0.0, peak_rss_mib = 0.0, rebuilds = 0.0;
+    double slowest_particle_steps_per_s = 0.0;  // the slowest of the repeats
 };
 
 double peak_rss_mib() {
@@ -235,6 +240,19 @@ Figures measure_in_child(Scene scene, std::size_t n, int threads, double work, b
     return f;
 }
 
+// The fastest of `repeats` runs of one case (each in its own child), with the slowest rate kept.
+Figures measure_best(Scene scene, std::size_t n, int threads, double work, bool busy_core, int repeats) {
+    Figures best;
+    double slowest = 0.0;
+    for (int k = 0; k < repeats; ++k) {
+        const Figures f = measure_in_child(scene, n, threads, work, busy_core);
+        if (k == 0 || f.particle_steps_per_s > best.particle_steps_per_s) best = f;
+        if (k == 0 || f.particle_steps_per_s < slowest) slowest = f.particle_steps_per_s;
+    }
+    best.slowest_particle_steps_per_s = slowest;
+    return best;
+}
+
 struct Row {
     Scene scene;
     std::size_t n;
@@ -244,24 +262,25 @@ struct Row {
 };
 
 void print(const Row& r) {
-    std::printf("%-26s %8zu %3d %4s %7.0f %10.3e %10.3e %10.3e %8.0f %9.1f %5.0f %7.2f %7.1f\n",
+    std::printf("%-26s %8zu %3d %4s %7.0f %10.3e %10.3e %10.3e %10.3e %8.0f %9.1f %5.0f %7.2f %7.1f\n",
                 name(r.scene), r.n, r.threads, r.busy ? "busy" : "-", r.f.steps,
-                r.f.particle_steps_per_s, r.f.bond_updates_per_s, r.f.contact_updates_per_s,
-                r.f.bytes_per_disk, r.f.peak_rss_mib, r.f.rebuilds, r.f.build_s,
-                r.f.cpu_ns_per_particle_step);
+                r.f.particle_steps_per_s, r.f.slowest_particle_steps_per_s, r.f.bond_updates_per_s,
+                r.f.contact_updates_per_s, r.f.bytes_per_disk, r.f.peak_rss_mib, r.f.rebuilds,
+                r.f.build_s, r.f.cpu_ns_per_particle_step);
     std::fflush(stdout);
 }
 
 std::string json_row(const Row& r) {
-    char buf[720];
+    char buf[800];
     std::snprintf(
         buf, sizeof buf,
         "{\"scene\":\"%s\",\"disks\":%zu,\"threads\":%d,\"busy_core\":%s,\"steps\":%.0f,"
-        "\"run_s\":%.4g,\"build_s\":%.4g,\"particle_steps_per_s\":%.4e,\"bond_updates_per_s\":%.4e,"
+        "\"run_s\":%.4g,\"build_s\":%.4g,\"particle_steps_per_s\":%.4e,"
+        "\"slowest_particle_steps_per_s\":%.4e,\"bond_updates_per_s\":%.4e,"
         "\"contact_updates_per_s\":%.4e,\"bytes_per_disk\":%.1f,\"peak_rss_mib\":%.1f,\"rebuilds\":"
         "%.0f,\"cpu_ns_per_particle_step\":%.1f}",
         name(r.scene), r.n, r.threads, r.busy ? "true" : "false", r.f.steps, r.f.run_s, r.f.build_s,
-        r.f.particle_steps_per_s, r.f.bond_updates_per_s, r.f.contact_updates_per_s,
+        r.f.particle_steps_per_s, r.f.slowest_particle_steps_per_s, r.f.bond_updates_per_s, r.f.contact_updates_per_s,
         r.f.bytes_per_disk, r.f.peak_rss_mib, r.f.rebuilds, r.f.cpu_ns_per_particle_step);
     return buf;
 }
@@ -312,10 +331,13 @@ int main(int argc, char** argv) {
     demcal::use_passive_omp_wait(argv);
     const std::size_t max_disks = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 1000000;
     const double work = argc > 2 ? std::atof(argv[2]) : 1e8;
-    const std::string only = argc > 3 ? argv[3] : "";
-    std::printf("%-26s %8s %3s %4s %7s %10s %10s %10s %8s %9s %5s %7s %7s\n", "scene", "disks", "thr",
-                "load", "steps", "p-steps/s", "bonds/s", "contacts/s", "B/disk", "RSS MiB", "rebld",
-                "build s", "CPU ns");
+    std::string only = argc > 3 ? argv[3] : "";
+    if (only == "all") only.clear();
+    const int repeats = argc > 4 ? std::max(1, std::atoi(argv[4])) : 3;
+    std::printf("best of %d runs per case (slowest: the slowest of them)\n", repeats);
+    std::printf("%-26s %8s %3s %4s %7s %10s %10s %10s %10s %8s %9s %5s %7s %7s\n", "scene", "disks", "thr",
+                "load", "steps", "p-steps/s", "slowest", "bonds/s", "contacts/s", "B/disk", "RSS MiB",
+                "rebld", "build s", "CPU ns");
     std::vector<Row> rows;
     for (Scene s : {Scene::bonded_lattice, Scene::relax_packing, Scene::loose_lattice}) {
         if (!only.empty() && only != name(s)) continue;
@@ -326,7 +348,7 @@ int main(int argc, char** argv) {
             if (s == Scene::loose_lattice && n != 100000) continue;
             for (int threads : {1, 2}) {
                 rows.push_back(
-                    {s, n, threads, false, measure_in_child(s, n, threads, work, false)});
+                    {s, n, threads, false, measure_best(s, n, threads, work, false, repeats)});
                 print(rows.back());
             }
         }
@@ -337,7 +359,7 @@ int main(int argc, char** argv) {
         if (n > max_disks || !(only.empty() || only == name(Scene::bonded_lattice))) continue;
         for (int threads : {1, 2}) {
             rows.push_back({Scene::bonded_lattice, n, threads, true,
-                            measure_in_child(Scene::bonded_lattice, n, threads, 0.5 * work, true)});
+                            measure_best(Scene::bonded_lattice, n, threads, 0.5 * work, true, repeats)});
             print(rows.back());
         }
     }

@@ -4,12 +4,15 @@
 # 2500 kg/m^3, t = 1 m), every touching pair bonded (bond_style harmonic, the bond's normal
 # stiffness), the linear contact acting in parallel (pair gran/hooke/history, friction 0.5,
 # normal damping at beta = 0.05), a velocity given to the left column, fixed timestep.
+# Best of `repeats` runs, as bench_engine (the VM's speed drifts by up to a third within minutes).
 # Usage: bench/lammps_lattice.sh [disks (default 100000)] [steps (default 2000)] [engine.txt]
+#                                [repeats (default 3)]
 set -euo pipefail
 command -v lmp >/dev/null || { echo "lmp not installed (Debian package lammps): skipped"; exit 0; }
 n=${1:-100000}
 steps=${2:-2000}
 engine_txt=${3:-$(dirname "$0")/results/engine.txt}
+repeats=${4:-3}
 side=$(awk -v n="$n" 'BEGIN { s = int(sqrt(n)); if (s * s < n) s++; print s }')
 rows=$(( (n + side - 1) / side ))
 work=$(mktemp -d)
@@ -49,12 +52,17 @@ timestep 5e-8
 thermo $steps
 run $steps
 LMP
-(cd "$work" && OMP_NUM_THREADS=1 lmp -in in.lattice -log none -screen "$work/out.txt" >/dev/null)
-atoms=$(grep -m1 -oE 'Created [0-9]+ atoms' "$work/out.txt" | grep -oE '[0-9]+')
-loop=$(grep -m1 'Loop time of' "$work/out.txt")
-secs=$(echo "$loop" | awk '{print $4}')
+secs=""
+all=""
+for _ in $(seq "$repeats"); do
+  (cd "$work" && OMP_NUM_THREADS=1 lmp -in in.lattice -log none -screen "$work/out.txt" >/dev/null)
+  atoms=$(grep -m1 -oE 'Created [0-9]+ atoms' "$work/out.txt" | grep -oE '[0-9]+')
+  t=$(grep -m1 'Loop time of' "$work/out.txt" | awk '{print $4}')
+  all="$all $t"
+  if [ -z "$secs" ] || awk -v a="$t" -v b="$secs" 'BEGIN { exit !(a < b) }'; then secs=$t; fi
+done
 lps=$(awk -v a="$atoms" -v s="$steps" -v t="$secs" 'BEGIN { printf "%.3e", a * s / t }')
-echo "lammps scene (a): $atoms disks, $steps steps, $secs s on 1 core: $lps particle-steps/s"
+echo "lammps scene (a): $atoms disks, $steps steps, best of $repeats runs ($all s) $secs s on 1 core: $lps particle-steps/s"
 demcal=$(grep -oE "\"scene\":\"bonded_lattice\",\"disks\":$n,\"threads\":1,\"busy_core\":false,[^}]*" "$engine_txt" 2>/dev/null \
   | grep -oE '"particle_steps_per_s":[0-9.e+-]+' | cut -d: -f2 || true)
 if [ -n "$demcal" ]; then

@@ -3,13 +3,18 @@
 // same commit (the test prints the new value).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
-#include <algorithm>
 #include <iostream>
+#include <optional>
 #include <random>
 
 #include "tests/core/world_fixture.h"
+
+#ifdef DEMCAL_HAVE_OPENMP
+#include <omp.h>
+#endif
 
 using namespace demcal;
 using namespace demcal::test;
@@ -115,6 +120,24 @@ TEST(Determinism, RandomBodyNumberingSplitsAcrossThreadsBitIdentically) {
     EXPECT_GT(a.bond_counts().broken_tension + a.bond_counts().broken_shear, 0u);
     EXPECT_EQ(seams1, 0u);
     EXPECT_GT(seams2, a.contacts().size() / 4);  // the seam path carries real work
+}
+
+TEST(Determinism, ATeamSmallerThanAskedRunsTheForceLoopOnOneThread) {
+    // Inside an active parallel region a nested one gets a single thread whatever num_threads
+    // asks: the force stage then has no owner table for its team and must run as one thread.
+    const World a = run_small(1);
+    std::optional<World> b;
+#ifdef DEMCAL_HAVE_OPENMP
+    omp_set_max_active_levels(1);  // libgomp's default; set so that an environment cannot change it
+#endif
+#pragma omp parallel num_threads(2)
+    {
+#pragma omp single
+        b.emplace(run_small(2));
+    }
+    ASSERT_TRUE(b.has_value());
+    EXPECT_EQ(state_hash(a), state_hash(*b));
+    EXPECT_EQ(b->seam_terms_last_step(), 0u);  // no seam lists: one thread did it all
 }
 
 TEST(Determinism, SmallBondedRunReproducesRecordedHash) {
