@@ -1,6 +1,7 @@
 #include "core/engine/world.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -264,7 +265,7 @@ void World::rebuild() {
     std::copy(b.y.begin(), b.y.end(), bodies_.y_ref.begin());
     max_disp_since_build_ = 0.0;
     wall_disp_since_build_ = 0.0;
-    owner_team_ = 0;  // the contact list changed
+    owner_split_.clear();  // the contact list changed
     ++rebuilds_;
     need_rebuild_ = false;
     compute_timestep();
@@ -389,7 +390,7 @@ bool World::install_bond(std::uint32_t i, std::uint32_t j, std::uint64_t seed) {
     const BondDef& bd = settings_.model.bond;
     bond_contact(contacts_, c, bd, bodies_.radius[i], bodies_.radius[j], rng);
     contacts_.repack_bonds();
-    owner_team_ = 0;  // the contact list changed
+    owner_split_.clear();  // the contact list changed
     compute_timestep();
     return true;
 }
@@ -576,6 +577,7 @@ void World::contact_forces(int threads) {
         s.switched.clear();
         s.shared.clear();
         s.broke = 0;
+        s.busy_s = 0.0;
     }
     // The sums start at +0 (serial: a memset, cheaper than a barrier); the owners are built for
     // the team asked for, before the region, so that the loop starts without a barrier.
@@ -583,7 +585,12 @@ void World::contact_forces(int threads) {
     std::fill(sums.fy.begin(), sums.fy.end(), 0.0);
     std::fill(sums.torque.begin(), sums.torque.end(), 0.0);
     const int team_asked = static_cast<int>(team_max);
-    if (team_asked > 1 && (owner_team_ != team_asked || force_owner_.size() != nb)) build_force_owners(team_asked, n_blocks);
+    if (team_asked > 1) {
+        block_split(team_asked, n_blocks, split_);
+        if (split_ != owner_split_ || force_owner_.size() != nb) build_force_owners(split_);
+    } else {
+        split_.assign({0, n_blocks});
+    }
     // One parallel region for all of it: on small models the threads' start and join, not the
     // work, was a quarter of the step.
 #pragma omp parallel num_threads(threads) if (parallel)
@@ -606,8 +613,9 @@ void World::contact_forces(int threads) {
             }
         };
         GeometryBlock geo;
-        const auto t = static_cast<std::size_t>(team);
-        for (std::size_t blk = n_blocks * me / t; blk < n_blocks * (me + 1) / t; ++blk) {
+        const auto t_start = std::chrono::steady_clock::now();
+        const std::size_t blk0 = team == 1 ? 0 : split_[me], blk1 = team == 1 ? n_blocks : split_[me + 1];
+        for (std::size_t blk = blk0; blk < blk1; ++blk) {
             const std::size_t c0 = blk * force_block, c1 = std::min(nc, c0 + force_block);
             gather_block(b, keys, c0, c1 - c0, periodic, period, geo);
             block_geometry(geo, c1 - c0, dt, at_rest_);
@@ -636,8 +644,10 @@ void World::contact_forces(int threads) {
                 if (r.broke) ++mine.broke;
             }
         }
+        mine.busy_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     }
     }  // omp parallel
+    if (team_asked > 1) balance_force_split(team_asked);
     // the seams, and the switched contacts, joined in thread order = contact order
     switched_.clear();
     n_seam_terms_ = 0;
@@ -654,15 +664,59 @@ void World::contact_forces(int threads) {
     n_switched_ = switched_.size();
 }
 
-void World::build_force_owners(int team, std::size_t n_blocks) {
-    // The partition of contact_forces: thread t gets blocks [n_blocks t / team, n_blocks (t+1) /
-    // team). A body touched from two ranges is a seam body.
+void World::block_split(int team, std::size_t n_blocks, std::vector<std::size_t>& split) {
+    const auto t_count = static_cast<std::size_t>(team);
+    if (force_share_.size() != t_count) force_share_.assign(t_count, 1.0 / static_cast<double>(team));
+    split.assign(t_count + 1, 0);
+    double cum = 0.0;
+    for (std::size_t t = 1; t < t_count; ++t) {
+        cum += force_share_[t - 1];
+        split[t] = std::min(n_blocks, static_cast<std::size_t>(std::llround(cum * static_cast<double>(n_blocks))));
+        split[t] = std::max(split[t], split[t - 1]);
+    }
+    split[t_count] = n_blocks;
+}
+
+void World::balance_force_split(int team) {
+    // Load balance for a shared machine (issue 12: 2 threads with the other core busy). A thread
+    // whose core is shared with another program finishes its range late and the other waits at
+    // the join; every balance_interval steps the shares are set in proportion to each thread's
+    // measured rate (blocks per second of its loop). Where the split lies changes which bodies
+    // are seam bodies, never the order of any body's sum: the result is the same bits.
+    constexpr int balance_interval = 64;
+    const auto t_count = static_cast<std::size_t>(team);
+    if (balance_busy_.size() != t_count) balance_busy_.assign(t_count, 0.0);
+    for (std::size_t t = 0; t < t_count; ++t) balance_busy_[t] += scratch_[t].busy_s;
+    if (++balance_steps_ < balance_interval) return;
+    balance_steps_ = 0;
+    std::vector<double> rate(t_count, 0.0);
+    double total = 0.0;
+    for (std::size_t t = 0; t < t_count; ++t) {
+        const double blocks = static_cast<double>(split_[t + 1] - split_[t]);
+        rate[t] = balance_busy_[t] > 0.0 && blocks > 0.0 ? blocks / balance_busy_[t] : 0.0;
+        total += rate[t];
+    }
+    std::fill(balance_busy_.begin(), balance_busy_.end(), 0.0);
+    if (!(total > 0.0) || std::find(rate.begin(), rate.end(), 0.0) != rate.end()) return;
+    // Half of the way to the measured balance (a core's share of a busy machine jitters), and no
+    // thread below a tenth of the even share, so that its rate can still be measured.
+    const double floor = 0.1 / static_cast<double>(team);
+    double sum = 0.0;
+    for (std::size_t t = 0; t < t_count; ++t) {
+        force_share_[t] = std::max(floor, 0.5 * force_share_[t] + 0.5 * rate[t] / total);
+        sum += force_share_[t];
+    }
+    for (double& f : force_share_) f /= sum;
+}
+
+void World::build_force_owners(const std::vector<std::size_t>& split) {
+    // Thread t's contacts are blocks [split[t], split[t+1]). A body touched from two ranges is a
+    // seam body.
     constexpr std::uint16_t none = shared_body - 1;
     force_owner_.assign(bodies_.size(), none);
-    const std::size_t nc = contacts_.size(), t_count = static_cast<std::size_t>(team);
-    for (std::size_t t = 0; t < t_count; ++t) {
-        const std::size_t c0 = n_blocks * t / t_count * force_block;
-        const std::size_t c1 = std::min(nc, n_blocks * (t + 1) / t_count * force_block);
+    const std::size_t nc = contacts_.size();
+    for (std::size_t t = 0; t + 1 < split.size(); ++t) {
+        const std::size_t c0 = split[t] * force_block, c1 = std::min(nc, split[t + 1] * force_block);
         for (std::size_t c = c0; c < c1; ++c) {
             for (const std::uint32_t body : {key_first(contacts_.key[c]), key_second(contacts_.key[c])}) {
                 std::uint16_t& o = force_owner_[body];
@@ -671,7 +725,7 @@ void World::build_force_owners(int team, std::size_t n_blocks) {
             }
         }
     }
-    owner_team_ = team;
+    owner_split_ = split;
 }
 
 void World::record_switch(std::size_t c, ContactHot& h, bool switched, double fn_old, Vec2 n, double d_dn,

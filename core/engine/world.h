@@ -192,7 +192,10 @@ private:
     void integrate(int threads);
     void detect();
     void contact_forces(int threads);
-    void build_force_owners(int team, std::size_t n_blocks);  // part of contact_forces
+    // part of contact_forces: the threads' block ranges, their load balance, the owner table
+    void block_split(int team, std::size_t n_blocks, std::vector<std::size_t>& split);
+    void balance_force_split(int team);
+    void build_force_owners(const std::vector<std::size_t>& split);
     struct Switched;
     void record_switch(std::size_t c, ContactHot& h, bool switched, double fn_old, Vec2 n, double d_dn,
                        std::vector<Switched>& out) const;  // ditto
@@ -252,13 +255,21 @@ private:
         std::vector<Switched> switched;
         std::vector<SharedForce> shared;
         int broke = 0;  // bonds broken in this step
+        double busy_s = 0.0;  // [s] wall time of this thread's force loop in this step
     };
     std::vector<ForceScratch> scratch_;
-    // Per body, the force-stage thread that adds its contact forces (for a team of owner_team_
-    // threads; 0 = not built since the contact list changed), or shared_body for a seam body.
+    // Per body, the force-stage thread that adds its contact forces (for the block split
+    // owner_split_; empty = not built since the contact list changed), or shared_body for a seam
+    // body.
     static constexpr std::uint16_t shared_body = 0xffff;
     std::vector<std::uint16_t> force_owner_;
-    int owner_team_ = 0;
+    std::vector<std::size_t> owner_split_;
+    // The force stage's split of the blocks among its threads (split_[t] .. split_[t+1] for
+    // thread t), from each thread's share of the blocks, balanced on the measured loop times.
+    std::vector<std::size_t> split_;
+    std::vector<double> force_share_;
+    std::vector<double> balance_busy_;  // [s] per thread, since the last balance
+    int balance_steps_ = 0;
     std::vector<Switched> switched_;
     std::size_t n_switched_ = 0;
     std::size_t n_seam_terms_ = 0;
