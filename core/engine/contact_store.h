@@ -21,7 +21,7 @@
 //   contact: one 96-byte record is one or two cache lines, twenty arrays are twenty streams);
 //   single precision for stored forces (not bit-identical); renumbering the bodies inside the
 //   engine (it reorders every body's sum of contact forces; the profile puts the cost in the
-//   force law, not in the gather). Genesis numbers a large specimen's bodies along a Morton curve
+//   force law, not in the force sums). Genesis numbers a large specimen's bodies along a Morton curve
 //   once, when it places them (core/scenes/morton_order.h): above 16 384 disks the random
 //   placement order made the partners of a contact cache misses.
 

@@ -689,7 +689,8 @@ void World::balance_force_split(int team) {
     for (std::size_t t = 0; t < t_count; ++t) balance_busy_[t] += scratch_[t].busy_s;
     if (++balance_steps_ < balance_interval) return;
     balance_steps_ = 0;
-    std::vector<double> rate(t_count, 0.0);
+    std::vector<double>& rate = balance_rate_;  // a member: no allocation in the step loop
+    rate.assign(t_count, 0.0);
     double total = 0.0;
     for (std::size_t t = 0; t < t_count; ++t) {
         const double blocks = static_cast<double>(split_[t + 1] - split_[t]);

@@ -269,6 +269,7 @@ private:
     std::vector<std::size_t> split_;
     std::vector<double> force_share_;
     std::vector<double> balance_busy_;  // [s] per thread, since the last balance
+    std::vector<double> balance_rate_;  // [blocks/s] per thread, scratch of the balance
     int balance_steps_ = 0;
     std::vector<Switched> switched_;
     std::size_t n_switched_ = 0;
