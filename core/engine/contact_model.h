@@ -108,8 +108,10 @@ struct ContactState {
     BondState bond = BondState::none;
     bool slipping = false;
     bool touching = false;   // the linear part was closed (gap <= 0) at the last update
+    std::uint8_t carry_age = 0;  // switching corrections it went through since it last
+                                 // switched (World::switch_corrections gives up at 16)
     float carried = 0.0f;    // [J] switching energy defect not yet cancelled (World, see
-                             // World::switch_corrections); fits in the padding
+                             // World::switch_corrections); both fit in the padding
 };
 
 // Relative motion of piece 2 with respect to piece 1 over one step (physics.md §0).

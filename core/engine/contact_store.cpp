@@ -63,6 +63,7 @@ ContactState ContactStore::state(std::size_t k) const {
     s.slipping = h.slipping;
     s.touching = h.touching;
     s.carried = h.carried;
+    s.carry_age = h.carry_age;
     return s;
 }
 
@@ -74,6 +75,7 @@ void ContactStore::set(std::size_t k, const ContactConfig& cfg, const ContactSta
     h.cs = cfg.cs;
     store_linear_state(h, st);
     h.carried = st.carried;
+    h.carry_age = st.carry_age;
     cold[k] = {cfg.dt_kn, cfg.dt_ks, st.e_break};
     if (st.bond == BondState::none) {
         h.bond = no_bond;

@@ -87,7 +87,9 @@ struct ContactHot {
     BondState bond_state = BondState::none;
     bool slipping = false;
     bool touching = false;
+    std::uint8_t carry_age = 0;  // switching corrections since the last switch (World::switch_corrections)
 };
+static_assert(sizeof(ContactHot) == 96, "the hot record is one and a half cache lines: keep the age in its padding");
 
 // Writes a contact's linear state (the fields a kernel update changes) into its hot record,
 // from the exchange form (ContactState) or the kernel's view (HotState) alike.

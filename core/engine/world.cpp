@@ -737,6 +737,7 @@ void World::record_switch(std::size_t c, ContactHot& h, bool switched, double fn
     const Bodies& b = bodies_;
     double defect = h.carried;
     h.carried = 0.0f;
+    if (switched) h.carry_age = 0;
     if (switched) defect += 0.5 * (h.fn * h.fn - fn_old * fn_old) / h.kn - 0.5 * (fn_old + h.fn) * d_dn;
     const std::uint32_t i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
     const double d_central = -dt_ * ((b.vx[j] - b.vx[i]) * n.x + (b.vy[j] - b.vy[i]) * n.y);
@@ -761,8 +762,8 @@ void World::switch_corrections() {
     // mu = dt^2 (1/m_i + 1/m_j) along n (a quadratic; the root that tends to 2K/(s1 + s2)).
     // Corrections on bodies they share see each other through s2: a few Gauss-Seidel sweeps
     // settle them. A contact that reverses within the next step (s1 + s2 small against s1)
-    // carries its defect to the next step. The order is the contact order, so the result does
-    // not depend on the thread count.
+    // carries its defect to the next step, for at most max_carry_steps steps. The order is the
+    // contact order, so the result does not depend on the thread count.
     e_switch_pending_ = 0.0;
     if (n_switched_ == 0) return;
     const auto by_contact = [](const Switched& a, const Switched& b) { return a.contact < b.contact; };
@@ -804,16 +805,27 @@ void World::switch_corrections() {
     }
     for (std::size_t k = 0; k < n_switched_; ++k) {
         const Switched& sw = switched_[k];
-        if (sw.e == 0.0) {
-            contacts_.hot[sw.contact].carried = static_cast<float>(sw.defect);
-            continue;
+        double left = sw.defect;
+        if (sw.e != 0.0) {
+            // e's work over the next step is fixed now: the ledger books it at once
+            const double s2 = predict(sw) - sw.mu * sw.e;
+            e_switch_pending_ -= 0.5 * sw.e * s2;
+            left = sw.defect - 0.5 * sw.e * (sw.d_central + s2);
         }
-        // e's work over the next step is fixed now: the ledger books it at once
-        const double s2 = predict(sw) - sw.mu * sw.e;
-        e_switch_pending_ -= 0.5 * sw.e * s2;
-        // what the sweeps left of the defect is carried
-        const double left = sw.defect - 0.5 * sw.e * (sw.d_central + s2);
-        contacts_.hot[sw.contact].carried = static_cast<float>(left);
+        // What the sweeps left is carried, for at most max_carry_steps corrections after the
+        // switch. A defect still there by then sits on a contact at rest or rattling at round-off
+        // (its motion reverses every step, so the quadratic has no usable root): retrying it on
+        // every step cost a third of a settled specimen's run (half of its contacts were in this
+        // list for good) and cancelled almost nothing. It is given up and stays in the ledger's
+        // balance as numerical error, as it did while it was carried.
+        ContactHot& h = contacts_.hot[sw.contact];
+        if (left != 0.0 && ++h.carry_age >= max_carry_steps) {
+            e_given_up_ += left;
+            ++n_given_up_;
+            h.carried = 0.0f;
+        } else {
+            h.carried = static_cast<float>(left);
+        }
     }
 }
 

@@ -174,6 +174,12 @@ public:
     std::uint64_t rebuild_count() const { return rebuilds_; }
     // Contacts the last step's switching corrections handled (switched, or carrying a defect).
     std::size_t switched_last_step() const { return n_switched_; }
+    // Switching defects given up since construction (not cancelled within max_carry_steps of
+    // their switch; switch_corrections): how many, and their sum [J], which stays in the ledger's
+    // balance as numerical error.
+    std::uint64_t switch_defects_given_up() const { return n_given_up_; }
+    double switch_energy_given_up() const { return e_given_up_; }
+    static constexpr int max_carry_steps = 16;
     // Force terms of seam bodies (touched from two threads' contact ranges) the last force stage
     // added after its loop (0 on one thread).
     std::size_t seam_terms_last_step() const { return n_seam_terms_; }
@@ -275,6 +281,8 @@ private:
     std::size_t n_switched_ = 0;
     std::size_t n_seam_terms_ = 0;
     double e_switch_pending_ = 0.0;  // [J] work the switching corrections do in the next step
+    std::uint64_t n_given_up_ = 0;
+    double e_given_up_ = 0.0;        // [J]
     // constrained DOFs, for the boundary work: force of the material on them (previous step)
     std::vector<std::uint32_t> constrained_;
     std::vector<double> constrained_fx_prev_, constrained_fy_prev_, constrained_t_prev_;

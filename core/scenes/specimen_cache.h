@@ -24,7 +24,9 @@ namespace demcal {
 // Bump when genesis or the file layout changes: invalidates every cached specimen.
 // 2: the secant radius servo and capped cycle budgets; body arrays in Bodies::for_each_array order.
 // 3: above 16 384 disks the bodies are numbered along a Morton curve (smaller specimens: as in 2).
-inline constexpr std::uint32_t genesis_version = 3;
+// 4: the engine gives up a switching defect not cancelled within 16 steps (World::
+//    switch_corrections): every specimen's settling changes.
+inline constexpr std::uint32_t genesis_version = 4;
 
 std::string specimen_cache_key(const SpecimenDef& def);
 std::string serialize_specimen(const Specimen& s, const std::string& key);

@@ -73,8 +73,9 @@ std::uint64_t specimen_hash(const Specimen& s) {
 
 // Set from the printed values when genesis or the engine changes on purpose (STYLE §11); the
 // refactor of Genesis::place into stages (draw_radii, scatter_disks, add_vessel) kept them.
-constexpr std::uint64_t kTinyHash = 796860237173885476ull;
-constexpr std::uint64_t kTinyPeriodicHash = 10881172668738049533ull;
+// Changed with genesis_version 4 (switching defects given up after 16 steps).
+constexpr std::uint64_t kTinyHash = 518567920512209479ull;
+constexpr std::uint64_t kTinyPeriodicHash = 6066869189493602602ull;
 
 }  // namespace
 

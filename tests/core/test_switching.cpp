@@ -111,3 +111,36 @@ TEST(Switching, AutomaticTimestepCountsAnOpenContactWithItsClosedStiffness) {
         ASSERT_NO_THROW(w.run(20000, ctx));
     }
 }
+
+TEST(Switching, ADefectNotCancelledWithinSixteenStepsIsGivenUp) {
+    // Two fixed, overlapping disks: their contact is closed and at rest, so a carried switching
+    // defect can never be cancelled (the correction force needs relative motion along n). It is
+    // retried for World::max_carry_steps corrections after the switch and then given up, not
+    // carried (and re-recorded) for the rest of the run; the ledger is untouched by it.
+    CustomDef d = disk_pair(r, -1e-3 * r);
+    for (auto& disk : d.disks) disk.fixed = dof_all;
+    World w = build_world(d);
+    ASSERT_EQ(w.contacts().size(), 1u);
+    PairList contacts = w.contacts().to_pair_list();
+    const float defect = 3.0e-9f;  // [J]
+    contacts.state[0].carried = defect;
+    contacts.state[0].carry_age = 0;
+    w.restore_contacts(contacts);
+    const double balance0 = total_energy(w);
+    RunContext ctx;
+    int recorded = 0;
+    for (int k = 0; k < 3 * World::max_carry_steps; ++k) {
+        w.step(ctx);
+        if (w.switched_last_step() == 1) ++recorded;
+        if (k == 7) {
+            // the age travels with the exchange form (a saved specimen resumes the count)
+            EXPECT_EQ(w.contacts().state(0).carry_age, 8);
+            EXPECT_EQ(w.contacts().state(0).carried, defect);
+        }
+    }
+    EXPECT_EQ(recorded, World::max_carry_steps);
+    EXPECT_EQ(w.switch_defects_given_up(), 1u);
+    EXPECT_EQ(w.switch_energy_given_up(), static_cast<double>(defect));  // exactly: e was 0
+    EXPECT_EQ(w.contacts().state(0).carried, 0.0f);
+    EXPECT_EQ(total_energy(w), balance0);
+}

@@ -5,8 +5,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
+#include <iostream>
+#include <iterator>
 #include <map>
 #include <string>
+#include <tuple>
 
 #include "core/scenes/scene_wave.h"
 #include "io/scene_registry.h"
@@ -73,17 +77,19 @@ TEST(WaveSeedsSlow, EveryResultBoundsItsNumericalErrorAndExplainsNegativeEta) {
 
 // Issue 17: the fast strip at 400 Hz (the dashpot share is 16 times the 100 Hz one, well above
 // the beta_n = 0 level) under uniform density scaling s, at dp_nratio 0 and 0.5. The runs are
-// shared by the tests below (one process).
-const demcal::WaveResult& scaled_run(double s, double beta_n) {
-    static std::map<std::pair<double, double>, demcal::WaveResult> runs;
-    auto it = runs.find({s, beta_n});
-    if (it != runs.end()) return it->second;
+// shared by the tests below (one process). seed 0: the preset's.
+const demcal::WaveResult& scaled_run(double s, double beta_n, std::uint64_t seed = 0) {
+    static std::map<std::tuple<double, double, std::uint64_t>, demcal::WaveResult> runs;
     demcal::WaveDef d = demcal::wave_preset(demcal::Fidelity::fast);
+    if (seed == 0) seed = d.specimen.seed;
+    auto it = runs.find({s, beta_n, seed});
+    if (it != runs.end()) return it->second;
     d.frequency = 400.0;
     d.measure_cs = false;
     d.density_scale = s;
     d.specimen.model.linear.dp_nratio = beta_n;
-    return runs.emplace(std::make_pair(s, beta_n), demcal::run_wave(d, one_thread())).first->second;
+    d.specimen.seed = seed;
+    return runs.emplace(std::make_tuple(s, beta_n, seed), demcal::run_wave(d, one_thread())).first->second;
 }
 
 TEST(DensityScaleSlow, CpFallsAsOneOverRootSAndTheKnobIsWarned) {
@@ -110,19 +116,32 @@ TEST(DensityScaleSlow, CpFallsAsOneOverRootSAndTheKnobIsWarned) {
 // density scaling is the unscaled model at frequency f sqrt(s) (time t / sqrt(s)), so at s = 16
 // the 400 Hz pulse is a 1600 Hz one, 35 disks per wavelength, and loses its high frequencies on
 // the way (<omega^2> at L7 20 % below the source's at dp_nratio 0, 35 % at 0.5). Against the
-// source spectrum (theory.kv_eta_energy) the same runs gave x10.5 measured against x14.1
-// predicted (-25 %); against the recorded spectra x10.5 against x11.4 (-7 %); s = 4: -1 %.
+// source spectrum (theory.kv_eta_energy) seed 1 gave x10.5 measured against x14.1 predicted
+// (-25 %); against the recorded spectra x10.5 against x11.4 (-7 %).
+// The criterion holds for the mean over seeds 1-4, not for each packing: measured / predicted at
+// s = 16 was 0.93, 0.90, 1.14, 1.09 (seeds 1-4, genesis version 3) and is 1.10, 1.03, 1.12, 1.02
+// (version 4), a seed-to-seed spread of about 0.1, so one seed fails a 10 % bound by chance on
+// either engine (seed 1 did with version 4). The means: 1.01 and 1.07 (s = 4: 1.03 and 1.04).
 TEST(DensityScaleSlow, DashpotIncrementFollowsKelvinVoigt) {
-    auto increment = [](double s) { return scaled_run(s, 0.5).eta_energy_mean - scaled_run(s, 0.0).eta_energy_mean; };
-    auto kv_increment = [](double s) {
-        const auto &a = scaled_run(s, 0.5).theory.kv_eta_energy_at_gauges, &z = scaled_run(s, 0.0).theory.kv_eta_energy_at_gauges;
-        EXPECT_TRUE(a && z) << "s = " << s;
-        return a && z ? *a - *z : 0.0;
-    };
+    constexpr std::uint64_t seeds[] = {1, 2, 3, 4};
     for (double s : {4.0, 16.0}) {
-        const double measured = increment(s) / increment(1.0), predicted = kv_increment(s) / kv_increment(1.0);
-        EXPECT_NEAR(measured / predicted, 1.0, 0.10) << "s = " << s << ": measured x" << measured
-                                                     << ", Kelvin-Voigt x" << predicted;
+        double sum = 0.0;
+        for (std::uint64_t seed : seeds) {
+            auto increment = [&](double scale) {
+                return scaled_run(scale, 0.5, seed).eta_energy_mean - scaled_run(scale, 0.0, seed).eta_energy_mean;
+            };
+            auto kv_increment = [&](double scale) {
+                const auto &a = scaled_run(scale, 0.5, seed).theory.kv_eta_energy_at_gauges,
+                           &z = scaled_run(scale, 0.0, seed).theory.kv_eta_energy_at_gauges;
+                EXPECT_TRUE(a && z) << "s = " << scale << ", seed " << seed;
+                return a && z ? *a - *z : 0.0;
+            };
+            const double measured = increment(s) / increment(1.0), predicted = kv_increment(s) / kv_increment(1.0);
+            std::cout << "[ report ] s = " << s << ", seed " << seed << ": measured x" << measured
+                      << ", Kelvin-Voigt x" << predicted << ", ratio " << measured / predicted << "\n";
+            sum += measured / predicted;
+        }
+        EXPECT_NEAR(sum / std::size(seeds), 1.0, 0.10) << "s = " << s << ": mean of measured / predicted over seeds 1-4";
     }
 }
 
