@@ -557,22 +557,33 @@ void World::contact_forces(int threads) {
     // loop in thread order, which is contact order. A contact that carries no force adds nothing:
     // a sum that starts at +0 is never -0, so a +-0 term would not change it. (The former
     // per-contact slots and the CSR gather over them cost 36 B per contact, written and read
-    // back every step.) a - b is added as a + (-b): the same bits.
-    const Bodies& b = bodies_;
-    Bodies& sums = bodies_;
-    const double dt = dt_;
-    const std::size_t nc = contacts_.size(), nb = b.size();
-    const std::size_t n_blocks = (nc + force_block - 1) / force_block;
-    const std::uint64_t* keys = contacts_.key.data();
-    ContactHot* hots = contacts_.hot.data();
-    ContactCold* colds = contacts_.cold.data();
-    BondRecord* bonds = contacts_.bonds.data();
-    const ModelConstants model = contacts_.model;
-    const bool periodic = settings_.periodic_x.has_value();
-    const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
-    const bool parallel = threads > 1 && nc >= parallel_min;
-    const std::size_t team_max = parallel ? static_cast<std::size_t>(threads) : 1;
-    if (scratch_.size() < team_max) scratch_.resize(team_max);
+    // back every step.)
+    const std::size_t n_blocks = (contacts_.size() + force_block - 1) / force_block;
+    const bool parallel = threads > 1 && contacts_.size() >= parallel_min;
+    const int team_asked = parallel ? threads : 1;
+    prepare_force_stage(team_asked, n_blocks);
+    // One parallel region for all of it: on small models the threads' start and join, not the
+    // work, was a quarter of the step.
+#pragma omp parallel num_threads(threads) if (parallel)
+    {
+        // A team smaller than asked (a runtime thread limit) has no owner table: its first
+        // thread does all the work, as one thread would.
+        const bool full_team = omp_team() == team_asked;
+        const auto me = static_cast<std::size_t>(omp_thread());
+        if (full_team || me == 0) {
+            const auto t_start = std::chrono::steady_clock::now();
+            if (full_team && team_asked > 1) force_blocks(split_[me], split_[me + 1], me, true);
+            else force_blocks(0, n_blocks, me, false);
+            scratch_[me].busy_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+        }
+    }  // omp parallel
+    if (team_asked > 1) balance_force_split(team_asked);
+    join_force_stage();
+}
+
+void World::prepare_force_stage(int team_asked, std::size_t n_blocks) {
+    const auto team = static_cast<std::size_t>(team_asked);
+    if (scratch_.size() < team) scratch_.resize(team);
     for (ForceScratch& s : scratch_) {
         s.switched.clear();
         s.shared.clear();
@@ -581,82 +592,85 @@ void World::contact_forces(int threads) {
     }
     // The sums start at +0 (serial: a memset, cheaper than a barrier); the owners are built for
     // the team asked for, before the region, so that the loop starts without a barrier.
-    std::fill(sums.fx.begin(), sums.fx.end(), 0.0);
-    std::fill(sums.fy.begin(), sums.fy.end(), 0.0);
-    std::fill(sums.torque.begin(), sums.torque.end(), 0.0);
-    const int team_asked = static_cast<int>(team_max);
+    std::fill(bodies_.fx.begin(), bodies_.fx.end(), 0.0);
+    std::fill(bodies_.fy.begin(), bodies_.fy.end(), 0.0);
+    std::fill(bodies_.torque.begin(), bodies_.torque.end(), 0.0);
     if (team_asked > 1) {
         block_split(team_asked, n_blocks, split_);
-        if (split_ != owner_split_ || force_owner_.size() != nb) build_force_owners(split_);
+        if (split_ != owner_split_ || force_owner_.size() != bodies_.size()) build_force_owners(split_);
     } else {
         split_.assign({0, n_blocks});
     }
-    // One parallel region for all of it: on small models the threads' start and join, not the
-    // work, was a quarter of the step.
-#pragma omp parallel num_threads(threads) if (parallel)
-    {
-    // A team smaller than asked (a runtime thread limit) has no owner table: its first thread
-    // does all the work, as one thread would.
-    const bool full_team = omp_team() == team_asked;
-    const int team = full_team ? team_asked : 1;
-    const auto me = static_cast<std::size_t>(omp_thread());
-    if (full_team || me == 0) {
-        ForceScratch& mine = scratch_[me];
-        const std::uint16_t* owner = force_owner_.data();
-        auto add = [&](std::uint32_t body, double fx, double fy, double tq) {
-            if (team == 1 || owner[body] == me) {
-                sums.fx[body] += fx;
-                sums.fy[body] += fy;
-                sums.torque[body] += tq;
-            } else {
-                mine.shared.push_back({body, fx, fy, tq});
-            }
-        };
-        GeometryBlock geo;
-        const auto t_start = std::chrono::steady_clock::now();
-        const std::size_t blk0 = team == 1 ? 0 : split_[me], blk1 = team == 1 ? n_blocks : split_[me + 1];
-        for (std::size_t blk = blk0; blk < blk1; ++blk) {
-            const std::size_t c0 = blk * force_block, c1 = std::min(nc, c0 + force_block);
-            gather_block(b, keys, c0, c1 - c0, periodic, period, geo);
-            block_geometry(geo, c1 - c0, dt, at_rest_);
-            for (std::size_t c = c0; c < c1; ++c) {
-                const std::size_t k = c - c0;
-                ContactHot& h = hots[c];
-                if (geo.gap[k] > 0.0 && h.bond_state != BondState::bonded && !h.touching) {
-                    h.fn = h.fs = h.fdn = h.fds = 0.0;
-                    h.slipping = false;
-                    continue;
-                }
-                const bool was_touching = h.touching;
-                const double fn_old = h.fn;
-                const ContactKinematics kin{geo.gap[k], geo.d_dn[k], geo.d_ds[k], geo.d_theta[k], dt};
-                const ContactResultant r = advance_contact(h, bonds, colds[c], model, kin);
-                const bool switched = h.touching != was_touching;
-                const Vec2 n{geo.nx[k], geo.ny[k]};
-                if ((switched || h.carried != 0.0f) && !at_rest_ && h.kn > 0.0)
-                    record_switch(c, h, switched, fn_old, n, kin.d_dn, mine.switched);
-                const Vec2 tangent = n.perp();
-                const Vec2 r1{geo.r1x[k], geo.r1y[k]};
-                const Vec2 r2 = r1 - Vec2{geo.dx[k], geo.dy[k]};  // x_c - x_j
-                const Vec2 f2 = n * r.fn + tangent * r.fs;
-                add(key_first(keys[c]), -f2.x, -f2.y, -r1.cross(f2) - r.moment);
-                add(key_second(keys[c]), f2.x, f2.y, r2.cross(f2) + r.moment);
-                if (r.broke) ++mine.broke;
-            }
+}
+
+void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, bool owned) {
+    // Blocks [blk0, blk1) on thread `me`. owned: the bodies this thread does not own (the owner
+    // table) get their terms on the thread's seam list; otherwise every body is this thread's.
+    // a - b is added as a + (-b): the same bits.
+    const Bodies& b = bodies_;
+    Bodies& sums = bodies_;
+    const double dt = dt_;
+    const std::size_t nc = contacts_.size();
+    const std::uint64_t* keys = contacts_.key.data();
+    ContactHot* hots = contacts_.hot.data();
+    ContactCold* colds = contacts_.cold.data();
+    BondRecord* bonds = contacts_.bonds.data();
+    const ModelConstants model = contacts_.model;
+    const bool periodic = settings_.periodic_x.has_value();
+    const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
+    ForceScratch& mine = scratch_[me];
+    const std::uint16_t* owner = force_owner_.data();
+    auto add = [&](std::uint32_t body, double fx, double fy, double tq) {
+        if (!owned || owner[body] == me) {
+            sums.fx[body] += fx;
+            sums.fy[body] += fy;
+            sums.torque[body] += tq;
+        } else {
+            mine.shared.push_back({body, fx, fy, tq});
         }
-        mine.busy_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    };
+    GeometryBlock geo;
+    for (std::size_t blk = blk0; blk < blk1; ++blk) {
+        const std::size_t c0 = blk * force_block, c1 = std::min(nc, c0 + force_block);
+        gather_block(b, keys, c0, c1 - c0, periodic, period, geo);
+        block_geometry(geo, c1 - c0, dt, at_rest_);
+        for (std::size_t c = c0; c < c1; ++c) {
+            const std::size_t k = c - c0;
+            ContactHot& h = hots[c];
+            if (geo.gap[k] > 0.0 && h.bond_state != BondState::bonded && !h.touching) {
+                h.fn = h.fs = h.fdn = h.fds = 0.0;
+                h.slipping = false;
+                continue;
+            }
+            const bool was_touching = h.touching;
+            const double fn_old = h.fn;
+            const ContactKinematics kin{geo.gap[k], geo.d_dn[k], geo.d_ds[k], geo.d_theta[k], dt};
+            const ContactResultant r = advance_contact(h, bonds, colds[c], model, kin);
+            const bool switched = h.touching != was_touching;
+            const Vec2 n{geo.nx[k], geo.ny[k]};
+            if ((switched || h.carried != 0.0f) && !at_rest_ && h.kn > 0.0)
+                record_switch(c, h, switched, fn_old, n, kin.d_dn, mine.switched);
+            const Vec2 tangent = n.perp();
+            const Vec2 r1{geo.r1x[k], geo.r1y[k]};
+            const Vec2 r2 = r1 - Vec2{geo.dx[k], geo.dy[k]};  // x_c - x_j
+            const Vec2 f2 = n * r.fn + tangent * r.fs;
+            add(key_first(keys[c]), -f2.x, -f2.y, -r1.cross(f2) - r.moment);
+            add(key_second(keys[c]), f2.x, f2.y, r2.cross(f2) + r.moment);
+            if (r.broke) ++mine.broke;
+        }
     }
-    }  // omp parallel
-    if (team_asked > 1) balance_force_split(team_asked);
+}
+
+void World::join_force_stage() {
     // the seams, and the switched contacts, joined in thread order = contact order
     switched_.clear();
     n_seam_terms_ = 0;
     for (const ForceScratch& s : scratch_) {
         n_seam_terms_ += s.shared.size();
         for (const SharedForce& e : s.shared) {
-            sums.fx[e.body] += e.fx;
-            sums.fy[e.body] += e.fy;
-            sums.torque[e.body] += e.torque;
+            bodies_.fx[e.body] += e.fx;
+            bodies_.fy[e.body] += e.fy;
+            bodies_.torque[e.body] += e.torque;
         }
         switched_.insert(switched_.end(), s.switched.begin(), s.switched.end());
         if (s.broke > 0) bonds_broke_ = true;

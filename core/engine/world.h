@@ -198,6 +198,11 @@ private:
     void integrate(int threads);
     void detect();
     void contact_forces(int threads);
+    // the stages of contact_forces: scratch, zeroed sums, the split and owner table; one
+    // thread's range of blocks; the seam terms and switched lists joined in thread order
+    void prepare_force_stage(int team_asked, std::size_t n_blocks);
+    void force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, bool owned);
+    void join_force_stage();
     // part of contact_forces: the threads' block ranges, their load balance, the owner table
     void block_split(int team, std::size_t n_blocks, std::vector<std::size_t>& split);
     void balance_force_split(int team);
