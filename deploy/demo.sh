@@ -73,10 +73,11 @@ echo "web view: $DEMCAL_SERVER/jobs/$wave/view"
 
 echo
 echo "== 3. sweep: eta(beta_n) on the fast strip (8 m x 0.6 m, periodic sides; beta_s = 0.5)"
-# Seed 3: over seeds the fast strip's eta at small beta_n scatters around 0 (README "eta over
-# seeds": -0.08 +- 0.16 % peak); at seed 1 it is negative at every beta_n, and a calibration target
-# must be > 0. Step 4 says so instead of failing if a seed gives no positive target.
-seed=3
+# Seed 5: over seeds the fast strip's eta at small beta_n scatters around 0 (README "eta over
+# seeds": -0.01 +- 0.15 % peak on genesis version 4); at seeds 1-4 it is negative at every
+# beta_n (seed 3 was the positive one on version 3), and a calibration target must be > 0.
+# Step 4 says so instead of failing if a seed gives no positive target.
+seed=5
 # (`demcal wait` prints the sweep's table when the job ends.)
 sweep=$(run sweep --set fidelity=fast --set seed=$seed --set dp_sratio=0.5 --set 'dp_nratio_values=[0.2,0.4,0.6,0.8,1.0]')
 
