@@ -76,7 +76,7 @@ echo "== 3. sweep: eta(beta_n) on the fast strip (8 m x 0.6 m, periodic sides; b
 # Seed 5: over seeds the fast strip's eta at small beta_n scatters around 0 (README "eta over
 # seeds": -0.01 +- 0.15 % peak on genesis version 4); at seeds 1-4 it is negative at every
 # beta_n (seed 3 was the positive one on version 3), and a calibration target must be > 0.
-# Step 4 says so instead of failing if a seed gives no positive target.
+# Step 4 fails the demo (exit 1) if a seed gives no positive target or does not converge.
 seed=5
 # (`demcal wait` prints the sweep's table when the job ends.)
 sweep=$(run sweep --set fidelity=fast --set seed=$seed --set dp_sratio=0.5 --set 'dp_nratio_values=[0.2,0.4,0.6,0.8,1.0]')
@@ -92,9 +92,17 @@ if python3 -c "import sys; sys.exit(0 if float('$target') > 0 else 1)"; then
   for key in status beta_n best_beta_n eta_target eta_achieved eta0 first_guess_paper_eq_3_6 first_guess_kelvin_voigt iterations; do
     printf '%-26s %s\n' "$key" "$("$cli" result "$cal" --get "$key")"
   done
+  status=$("$cli" result "$cal" --get status)
+  # The calibration is what the demo is for: a run that did not converge fails it.
+  if [ "$status" != "converged" ]; then
+    echo "demo: step 4's calibration ended '$status', not 'converged' (job $cal)" >&2
+    exit 1
+  fi
 else
-  echo "demo: eta between those rows is $target <= 0 at seed $seed (incident and reflected waves superpose"
-  echo "      at a wavelength of eight model lengths; README 'eta over seeds'): no target to calibrate to"
+  echo "demo: eta between those rows is $target <= 0 at seed $seed (incident and reflected waves superpose" >&2
+  echo "      at a wavelength of eight model lengths; README 'eta over seeds'): no target to calibrate to;" >&2
+  echo "      pick another seed in deploy/demo.sh" >&2
+  exit 1
 fi
 
 echo

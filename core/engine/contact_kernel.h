@@ -48,6 +48,13 @@ inline double linear_strain_energy(const Cfg& cfg, const St& st) {
     return e;
 }
 
+// std::copysign(x, y), bit for bit (NaNs included: abs clears the sign, minus sets it). Written
+// as a select because GCC builds copysign from packed masks: with x spilled to the stack, its
+// 16-byte mask load from the 8-byte slot could not be forwarded from the store and stalled; in
+// the frictionless genesis packings, where every touching contact slips, a third of the force
+// loop's samples sat on it (perf, issue 12).
+inline double with_sign_of(double x, double y) { return std::signbit(y) ? -std::abs(x) : std::abs(x); }
+
 // Fraction of this step during which the linear part was closed. The gap moved from
 // gap + d_dn to gap over the step; on the step on which it closes (or opens) only the part of the
 // step after (or before) it crossed zero loads the linear springs and dashpots. On the closing
@@ -87,7 +94,7 @@ inline void update_linear(const Cfg& cfg, St& st, const ContactKinematics& kin, 
     const double trial = fs_old - cfg.ks * d_ds;
     const double limit = cfg.fric * st.fn;
     if (std::abs(trial) > limit) {
-        st.fs = std::copysign(limit, trial);
+        st.fs = with_sign_of(limit, trial);
         st.slipping = true;
         // Work done on the shear spring minus the change of its stored energy.
         if (cfg.ks > 0.0) {
