@@ -24,6 +24,7 @@
 //                     [only this scene, e.g. bonded_lattice (for profiling), or "all"]
 //                     [repeats (default 3)]
 
+#include <CLI/CLI.hpp>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -328,12 +329,20 @@ void print_targets(const std::vector<Row>& rows) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    std::size_t max_disks = 1000000;
+    double work = 1e8;
+    std::string only = "all";
+    int repeats = 3;
+    CLI::App app{"bench_engine: engine throughput on scenes (a), (c) and the old loose lattice"};
+    app.add_option("max_disks", max_disks, "largest case [disks]")->capture_default_str()->check(CLI::Range(1, 100000000));
+    app.add_option("work", work, "work per case [particle-steps]")->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("scene", only, "only this scene")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"all", "bonded_lattice", "relax_packing", "loose_lattice_2pct_bonded"}));
+    app.add_option("repeats", repeats, "runs per case, the fastest kept")->capture_default_str()->check(CLI::Range(1, 1000));
+    CLI11_PARSE(app, argc, argv);
     demcal::use_passive_omp_wait(argv);
-    const std::size_t max_disks = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 1000000;
-    const double work = argc > 2 ? std::atof(argv[2]) : 1e8;
-    std::string only = argc > 3 ? argv[3] : "";
     if (only == "all") only.clear();
-    const int repeats = argc > 4 ? std::max(1, std::atoi(argv[4])) : 3;
     std::printf("best of %d runs per case (slowest: the slowest of them)\n", repeats);
     std::printf("%-26s %8s %3s %4s %7s %10s %10s %10s %10s %8s %9s %5s %7s %7s\n", "scene", "disks", "thr",
                 "load", "steps", "p-steps/s", "slowest", "bonds/s", "contacts/s", "B/disk", "RSS MiB",

@@ -5,6 +5,7 @@
 //
 // Usage: bench_genesis [max_disks (default 100000)] [threads (default 2)]
 
+#include <CLI/CLI.hpp>
 #include <sys/resource.h>
 
 #include <chrono>
@@ -44,9 +45,13 @@ SpecimenDef block(std::size_t n) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    std::size_t max_disks = 100000;
+    int threads = 2;
+    CLI::App app{"bench_genesis: genesis cost against disk count"};
+    app.add_option("max_disks", max_disks, "largest block [disks]")->capture_default_str()->check(CLI::Range(1, 100000000));
+    app.add_option("threads", threads, "OpenMP threads")->capture_default_str()->check(CLI::Range(1, 1024));
+    CLI11_PARSE(app, argc, argv);
     use_passive_omp_wait(argv);
-    const std::size_t max_disks = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 100000;
-    const int threads = argc > 2 ? std::atoi(argv[2]) : 2;
     std::printf("%8s %13s %8s %8s %8s %10s %9s %9s %8s\n", "disks", "box m", "wall s", "CPU s",
                 "cycles", "p-steps/s", "floaters", "porosity", "us/disk");
     std::string json =

@@ -5,6 +5,7 @@
 //
 // Usage: bench_scenes [wave|ucs|sweep|all]   (text table, then one JSON line)
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -130,7 +131,10 @@ json sweep_table() {
 }  // namespace
 
 int main(int argc, char** argv) {
-    const std::string what = argc > 1 ? argv[1] : "all";
+    std::string what = "all";
+    CLI::App app{"bench_scenes: scene timings and the fidelity tables"};
+    app.add_option("what", what, "which table")->capture_default_str()->check(CLI::IsMember({"wave", "ucs", "sweep", "all"}));
+    CLI11_PARSE(app, argc, argv);
     json all = {{"bench", "scenes"}};
     if (what == "wave" || what == "all") all["wave"] = wave_table();
     if (what == "ucs" || what == "all") all["ucs"] = ucs_table();

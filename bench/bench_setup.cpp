@@ -6,6 +6,7 @@
 //
 // Usage: bench_setup [max_disks (default 1000000)]
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -48,8 +49,11 @@ double since(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    std::size_t max_disks = 1000000;
+    CLI::App app{"bench_setup: set-up cost of a large custom job"};
+    app.add_option("max_disks", max_disks, "largest lattice [disks]")->capture_default_str()->check(CLI::Range(1, 100000000));
+    CLI11_PARSE(app, argc, argv);
     use_passive_omp_wait(argv);
-    const std::size_t max_disks = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 1000000;
     std::printf("%8s %10s %8s %8s %8s %10s %10s %12s %12s\n", "disks", "MB of JSON", "parse s",
                 "map s", "build s", "set-up s", "us/disk", "1000 steps s", "set-up/run");
     std::string json = "{\"bench\":\"setup\",\"cases\":[";

@@ -6,6 +6,7 @@
 // Prints text, then one JSON line. Needs root and slurm-wlm + munge (deploy/install-deps.sh).
 // Usage: bench_slurm [runs=10]
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -37,7 +38,10 @@ Summary summarise(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    const int runs = argc > 1 ? std::max(1, std::atoi(argv[1])) : 10;
+    int runs = 10;
+    CLI::App app{"bench_slurm: the Slurm executor's overhead per job (needs root, slurm-wlm, munge)"};
+    app.add_option("runs", runs, "jobs submitted one after the other")->capture_default_str()->check(CLI::Range(1, 10000));
+    CLI11_PARSE(app, argc, argv);
     demcal::test::SlurmCluster cluster;
     if (const std::string why = cluster.start(); !why.empty()) {
         std::fprintf(stderr, "bench_slurm: Slurm daemons cannot start: %s\n", why.c_str());

@@ -9,10 +9,10 @@
 //
 // --strain-rate defaults to the paper's 0.05 1/s; 1.0 changes the fast specimen's UCS and E by
 // < 0.1 % (tests/core/test_static.cpp) at a twentieth of the cost.
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <iostream>
 #include <string>
 
@@ -23,13 +23,13 @@ int main(int argc, char** argv) {
     double rate = 0.05;
     int max_runs = 10, threads = 2;
     std::string fidelity = "paper", free;
-    for (int k = 1; k + 1 < argc; k += 2) {
-        if (!std::strcmp(argv[k], "--strain-rate")) rate = std::atof(argv[k + 1]);
-        else if (!std::strcmp(argv[k], "--max-runs")) max_runs = std::atoi(argv[k + 1]);
-        else if (!std::strcmp(argv[k], "--threads")) threads = std::atoi(argv[k + 1]);
-        else if (!std::strcmp(argv[k], "--fidelity")) fidelity = argv[k + 1];
-        else if (!std::strcmp(argv[k], "--free")) free = argv[k + 1];
-    }
+    CLI::App app{"bench_table32: the paper's Table 3.2 reproduced by calibrate_static"};
+    app.add_option("--strain-rate", rate, "platen strain rate [1/s]")->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("--max-runs", max_runs, "trials at most")->capture_default_str()->check(CLI::Range(1, 1000));
+    app.add_option("--threads", threads, "worker threads")->capture_default_str()->check(CLI::Range(1, 1024));
+    app.add_option("--fidelity", fidelity, "specimen preset")->capture_default_str()->check(CLI::IsMember({"paper", "standard", "fast"}));
+    app.add_option("--free", free, "the free parameters, comma-separated (default: calibrate_static's)");
+    CLI11_PARSE(app, argc, argv);
     const nlohmann::json params = {
         {"fidelity", fidelity},
         {"strain_rate", rate},

@@ -6,6 +6,7 @@
 //
 // Usage: bench_ucs [fidelity: paper|standard|fast (default paper)] [seed (default 1)]
 
+#include <CLI/CLI.hpp>
 #include <sys/resource.h>
 
 #include <chrono>
@@ -40,8 +41,13 @@ double dev(double v, double ref) { return ref != 0.0 ? 100.0 * (v - ref) / std::
 }  // namespace
 
 int main(int argc, char** argv) {
+    std::string f = "paper";
+    std::uint64_t seed = 0;
+    CLI::App app{"bench_ucs: the UCS rig's cost with and without density scaling and a larger strain rate"};
+    app.add_option("fidelity", f, "specimen preset")->capture_default_str()->check(CLI::IsMember({"paper", "standard", "fast"}));
+    auto* seed_opt = app.add_option("seed", seed, "specimen seed (default: the preset's)");
+    CLI11_PARSE(app, argc, argv);
     use_passive_omp_wait(argv);
-    const std::string f = argc > 1 ? argv[1] : "paper";
     const SpecimenFidelity fid = f == "fast"       ? SpecimenFidelity::fast
                                  : f == "standard" ? SpecimenFidelity::standard
                                                    : SpecimenFidelity::paper;
@@ -59,7 +65,7 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < cases.size(); ++k) {
         const Case& c = cases[k];
         UcsDef d = ucs_preset(fid);
-        if (argc > 2) d.specimen.seed = std::strtoull(argv[2], nullptr, 10);
+        if (*seed_opt) d.specimen.seed = seed;
         d.density_scale = c.density_scale;
         d.strain_rate *= c.strain_rate_factor;
         RunContext ctx;
