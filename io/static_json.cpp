@@ -215,6 +215,7 @@ json brazilian_result_to_json(const BrazilianResult& r, bool curve) {
               {"diameter_m", r.diameter_m},
               {"peak_strain", r.peak_strain},
               {"particles", r.particles},
+              {"trimmed_disks", r.trimmed},
               {"quasi_static_ratio", r.quasi_static_ratio},
               {"cracks", counts(r.cracks)},
               {"cracks_at_peak", counts(r.cracks_at_peak)},

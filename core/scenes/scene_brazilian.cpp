@@ -37,6 +37,34 @@ void copy_body(const Bodies& from, std::uint32_t i, Bodies& to) {
     to.fixed[k] = from.fixed[i];
 }
 
+// The disks of `s` for which keep[i], with the contacts between two of them (renumbered in order,
+// so the keys stay sorted).
+Specimen subset(const Specimen& s, const std::vector<char>& keep) {
+    Specimen out;
+    out.def = s.def;
+    out.stats = s.stats;
+    out.box_x_min = s.box_x_min;
+    out.box_x_max = s.box_x_max;
+    out.box_y_min = s.box_y_min;
+    out.box_y_max = s.box_y_max;
+    std::vector<std::int64_t> index(s.bodies.size(), -1);
+    for (std::uint32_t i = 0; i < s.bodies.size(); ++i) {
+        if (!keep[i]) continue;
+        index[i] = static_cast<std::int64_t>(out.bodies.size());
+        copy_body(s.bodies, i, out.bodies);
+    }
+    for (std::size_t c = 0; c < s.contacts.size(); ++c) {
+        const std::uint64_t key = s.contacts.key[c];
+        const std::int64_t i = index[key >> 32], j = index[key & 0xffffffffull];
+        if (i < 0 || j < 0) continue;
+        out.contacts.key.push_back((static_cast<std::uint64_t>(i) << 32) | static_cast<std::uint64_t>(j));
+        out.contacts.config.push_back(s.contacts.config[c]);
+        out.contacts.state.push_back(s.contacts.state[c]);
+    }
+    out.stats.particles = out.bodies.size();
+    return out;
+}
+
 // Frees the carved disk from the cut: cycles with local damping and no walls.
 void relax(World& w, int steps, const RunContext& ctx) {
     w.set_stage("relax");
@@ -109,11 +137,12 @@ BrazilianResult run_brazilian_once(const BrazilianDef& d, const RunContext& ctx)
     r.genesis_wall_s = packed.genesis_wall_s;
     const Specimen& p = packed.specimen;
     const Vec2 centre{0.5 * (p.box_x_min + p.box_x_max), 0.5 * (p.box_y_min + p.box_y_max)};
-    const Specimen disk = carve_disk(p, centre, 0.5 * d.diameter);
+    Specimen disk = carve_disk(p, centre, 0.5 * d.diameter);
+    if (d.specimen.model.kind == ContactModelKind::linearpbond) r.trimmed = drop_hanging_disks(disk);
     r.particles = disk.bodies.size();
     if (r.particles < 20)
-        throw RunError("brazilian: the carved disk holds only " + std::to_string(r.particles) +
-                       " disks; use a larger diameter or smaller disks");
+        throw RunError("brazilian: the carved disk holds only " + std::to_string(r.particles) + " disks (" +
+                       std::to_string(r.trimmed) + " dropped: fewer than two bonds); use a larger diameter or smaller disks");
     const RigSettings rs{d.local_damping, d.density_scale, d.timestep_safety, d.packing};
     RigSpecimen spec = load_specimen(disk, square, rs);
     r.warnings = spec.warnings;
@@ -137,31 +166,78 @@ BrazilianResult run_brazilian_once(const BrazilianDef& d, const RunContext& ctx)
 }  // namespace
 
 Specimen carve_disk(const Specimen& s, Vec2 centre, double radius) {
-    Specimen out;
-    out.def = s.def;
-    out.stats = s.stats;
-    std::vector<std::int64_t> index(s.bodies.size(), -1);
-    for (std::uint32_t i = 0; i < s.bodies.size(); ++i) {
-        const double dist = std::hypot(s.bodies.x[i] - centre.x, s.bodies.y[i] - centre.y);
-        if (dist + s.bodies.radius[i] > radius) continue;
-        index[i] = static_cast<std::int64_t>(out.bodies.size());
-        copy_body(s.bodies, i, out.bodies);
-    }
-    // Kept bodies keep their order, so the remapped keys stay sorted.
-    for (std::size_t c = 0; c < s.contacts.size(); ++c) {
-        const std::uint64_t key = s.contacts.key[c];
-        const std::int64_t i = index[key >> 32], j = index[key & 0xffffffffull];
-        if (i < 0 || j < 0) continue;
-        out.contacts.key.push_back((static_cast<std::uint64_t>(i) << 32) | static_cast<std::uint64_t>(j));
-        out.contacts.config.push_back(s.contacts.config[c]);
-        out.contacts.state.push_back(s.contacts.state[c]);
-    }
-    out.stats.particles = out.bodies.size();
+    std::vector<char> inside(s.bodies.size(), 0);
+    for (std::uint32_t i = 0; i < s.bodies.size(); ++i)
+        inside[i] = std::hypot(s.bodies.x[i] - centre.x, s.bodies.y[i] - centre.y) + s.bodies.radius[i] <= radius;
+    Specimen out = subset(s, inside);
     out.box_x_min = centre.x - radius;
     out.box_x_max = centre.x + radius;
     out.box_y_min = centre.y - radius;
     out.box_y_max = centre.y + radius;
     return out;
+}
+
+
+std::size_t drop_hanging_disks(Specimen& s) {
+    const std::size_t n = s.bodies.size();
+    std::vector<std::vector<std::uint32_t>> bonded(n);
+    for (std::size_t c = 0; c < s.contacts.size(); ++c) {
+        if (!s.contacts.bonded(c)) continue;
+        const auto i = static_cast<std::uint32_t>(s.contacts.key[c] >> 32);
+        const auto j = static_cast<std::uint32_t>(s.contacts.key[c] & 0xffffffffull);
+        bonded[i].push_back(j);
+        bonded[j].push_back(i);
+    }
+    // Peel: a disk left with < 2 bonds goes, which may leave a neighbour with < 2.
+    std::vector<char> keep(n, 1);
+    std::vector<std::size_t> degree(n);
+    std::vector<std::uint32_t> queue;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        degree[i] = bonded[i].size();
+        if (degree[i] < 2) {
+            keep[i] = 0;
+            queue.push_back(i);
+        }
+    }
+    while (!queue.empty()) {
+        const std::uint32_t i = queue.back();
+        queue.pop_back();
+        for (const std::uint32_t j : bonded[i]) {
+            if (keep[j] && --degree[j] < 2) {
+                keep[j] = 0;
+                queue.push_back(j);
+            }
+        }
+    }
+    // The largest bonded cluster of what is left.
+    std::vector<std::int64_t> cluster(n, -1);
+    std::vector<std::size_t> size;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        if (!keep[i] || cluster[i] >= 0) continue;
+        const auto id = static_cast<std::int64_t>(size.size());
+        size.push_back(0);
+        queue.assign({i});
+        cluster[i] = id;
+        while (!queue.empty()) {
+            const std::uint32_t u = queue.back();
+            queue.pop_back();
+            ++size.back();
+            for (const std::uint32_t v : bonded[u]) {
+                if (keep[v] && cluster[v] < 0) {
+                    cluster[v] = id;
+                    queue.push_back(v);
+                }
+            }
+        }
+    }
+    const auto largest = static_cast<std::int64_t>(std::max_element(size.begin(), size.end()) - size.begin());
+    std::size_t dropped = 0;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        if (keep[i] && cluster[i] != largest) keep[i] = 0;
+        if (!keep[i]) ++dropped;
+    }
+    if (dropped > 0) s = subset(s, keep);
+    return dropped;
 }
 
 BrazilianDef brazilian_preset(Fidelity f) {

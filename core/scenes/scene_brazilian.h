@@ -6,7 +6,12 @@
 // The disk is carved from a square packing of side D (genesis with the specimen's disks,
 // porosity, confinement and model, cached like every packing): the disks lying wholly inside the
 // inscribed circle are kept with their contacts and bonds, and the disk is relaxed free of walls
-// for relax_steps cycles. D in the formula is the carved disk's measured extent (<= the nominal
+// for relax_steps cycles. With bonds, the disks that hang on by fewer than two intact bonds are
+// trimmed off first (drop_hanging_disks): the cut leaves some at the rim, and the platens touch
+// the extreme disks first. Loaded through a disk held by one bond, or by none, the test measured
+// that bond or nothing: on genesis version 4 seed 1's bottom disk had one bond and sigma_t read
+// 1.7 MPa after that bond broke, seed 3's extremes had one each and it ran to max_strain at
+// 0.03 MPa with no crack (seed 2, whose platen-side disks held: 19.4 MPa). D in the formula is the carved disk's measured extent (<= the nominal
 // D by less than a disk). Loading as `ucs` (platen_rig.h): the platens approach at strain_rate x
 // D (ramped); the test stops when the force falls below stop_fraction x peak after the peak, or at
 // max_strain (platen approach / D). Cracks are the broken bonds (tension, shear).
@@ -64,6 +69,7 @@ struct BrazilianResult {
     double diameter_m = 0.0;           // [m] carved disk's extent between the platens
     double peak_strain = 0.0;          // [-]
     std::size_t particles = 0;         // disks in the carved specimen
+    std::size_t trimmed = 0;           // disks dropped from the cut disk (drop_hanging_disks)
     double quasi_static_ratio = 0.0;   // [-] kinetic / strain energy at the peak
     BondCounts cracks, cracks_at_peak;
     std::string stop_reason;           // "post_peak" or "max_strain"
@@ -85,5 +91,9 @@ std::uint64_t estimate_brazilian_steps(const BrazilianDef& def);
 
 // The disks of `s` lying wholly within `radius` of `centre`, with their contacts and bonds.
 Specimen carve_disk(const Specimen& s, Vec2 centre, double radius);
+
+// Drops, over and over until none is left, every disk with fewer than two intact bonds to the
+// disks kept, then every disk outside the largest bonded cluster; returns how many were dropped.
+std::size_t drop_hanging_disks(Specimen& s);
 
 }  // namespace demcal

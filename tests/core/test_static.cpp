@@ -12,6 +12,7 @@
 #include <map>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "core/error.h"
 #include "core/scenes/scene_biaxial.h"
@@ -201,6 +202,43 @@ TEST(BiaxialSlow, FrictionAngleRisesWithFricInAnUnbondedAssembly) {
     EXPECT_LT(std::abs(lo.fit->cohesion_pa), 0.5e6);  // no bonds: (almost) no cohesion
 }
 
+// The disks a cut leaves hanging: one bond or none, a bonded chain that hangs on by one, and a
+// bonded cluster apart from the main one. Only the four disks held by two or more bonds to the
+// main cluster stay, with every contact among them (bonded or not), renumbered and sorted.
+TEST(Brazilian, CutDiskDropsTheDisksHeldByFewerThanTwoBonds) {
+    Specimen s;
+    for (int k = 0; k < 10; ++k) s.bodies.add(0.01 * k, 0.0, 0.004, 2500.0);
+    auto contact = [&](std::uint64_t i, std::uint64_t j, bool bonded) {
+        s.contacts.key.push_back((i << 32) | j);
+        s.contacts.config.emplace_back();
+        ContactState st;
+        if (bonded) st.bond = BondState::bonded;
+        s.contacts.state.push_back(st);
+    };
+    // keys in ascending order, as a specimen keeps them
+    contact(0, 1, true);
+    contact(0, 2, true);
+    contact(0, 3, true);
+    contact(0, 4, true);   // 4 hangs on 0 and holds 9, which hangs on 4 alone
+    contact(1, 2, true);
+    contact(1, 3, false);  // unbonded, between kept disks: kept
+    contact(1, 5, false);  // 5: no bond at all
+    contact(2, 3, true);
+    contact(4, 9, true);
+    contact(6, 7, true);   // 6-7-8: every disk has two bonds, but a cluster apart
+    contact(6, 8, true);
+    contact(7, 8, true);
+    const double x3 = s.bodies.x[3];
+    EXPECT_EQ(drop_hanging_disks(s), 6u);
+    ASSERT_EQ(s.bodies.size(), 4u);
+    EXPECT_EQ(s.bodies.x[3], x3);
+    EXPECT_EQ(s.stats.particles, 4u);
+    const std::vector<std::uint64_t> keys = {1, 2, 3, (1ull << 32) | 2, (1ull << 32) | 3, (2ull << 32) | 3};
+    EXPECT_EQ(s.contacts.key, keys);
+    EXPECT_FALSE(s.contacts.bonded(4));  // the 1-3 contact, still unbonded
+    EXPECT_EQ(drop_hanging_disks(s), 0u);  // nothing left to drop
+}
+
 TEST(Brazilian, BadParametersNameTheField) {
     BrazilianDef d = brazilian_preset(Fidelity::fast);
     d.diameter = 0.01;
@@ -224,6 +262,16 @@ TEST(BrazilianSlow, TensileStrengthIsProportionalToPbTen) {
     EXPECT_EQ(a.cracks.broken_shear, 0u);  // tension governs, as designed
     EXPECT_LT(a.quasi_static_ratio, 1e-2);
     EXPECT_LT(b.quasi_static_ratio, 1e-2);
+    // A split. A crack across the diameter breaks about 0.6 bonds per mm here (Buffon: bonds per
+    // area x mean bond length x 2/pi), some 23 over D; when the force has halved it has run from
+    // the centre over half of D at least, past a bond per largest disk there: D / (2 d_max) = 7.5.
+    // (A test loaded through a disk that one bond held stopped after breaking it: genesis version
+    // 4's seed 1 before drop_hanging_disks, 1 crack and sigma_t 0.8 / 1.6 MPa.)
+    const double d_max = brazilian_preset(Fidelity::fast).specimen.d_max;
+    for (const BrazilianResult* r : {&a, &b}) {
+        EXPECT_EQ(r->stop_reason, "post_peak");
+        EXPECT_GE(static_cast<double>(r->cracks.broken_tension + r->cracks.broken_shear), 0.5 * r->diameter_m / d_max);
+    }
     const double ratio = b.tensile_strength_pa / a.tensile_strength_pa;
     std::printf("[ report ] brazilian: doubling pb_ten multiplies sigma_t by %.4f\n", ratio);
     EXPECT_NEAR(ratio, 2.0, 0.05 * 2.0);
