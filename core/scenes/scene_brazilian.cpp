@@ -177,7 +177,6 @@ Specimen carve_disk(const Specimen& s, Vec2 centre, double radius) {
     return out;
 }
 
-
 std::size_t drop_hanging_disks(Specimen& s) {
     const std::size_t n = s.bodies.size();
     std::vector<std::vector<std::uint32_t>> bonded(n);
