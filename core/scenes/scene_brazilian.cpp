@@ -177,9 +177,13 @@ Specimen carve_disk(const Specimen& s, Vec2 centre, double radius) {
     return out;
 }
 
-std::size_t drop_hanging_disks(Specimen& s) {
-    const std::size_t n = s.bodies.size();
-    std::vector<std::vector<std::uint32_t>> bonded(n);
+namespace {
+
+using BondLists = std::vector<std::vector<std::uint32_t>>;
+
+// Each disk's partners by intact bond.
+BondLists bond_lists(const Specimen& s) {
+    BondLists bonded(s.bodies.size());
     for (std::size_t c = 0; c < s.contacts.size(); ++c) {
         if (!s.contacts.bonded(c)) continue;
         const auto i = static_cast<std::uint32_t>(s.contacts.key[c] >> 32);
@@ -187,7 +191,12 @@ std::size_t drop_hanging_disks(Specimen& s) {
         bonded[i].push_back(j);
         bonded[j].push_back(i);
     }
-    // Peel: a disk left with < 2 bonds goes, which may leave a neighbour with < 2.
+    return bonded;
+}
+
+// Peels the disks with < 2 bonds to the disks kept: dropping one may leave a neighbour with < 2.
+std::vector<char> peel_below_two_bonds(const BondLists& bonded) {
+    const std::size_t n = bonded.size();
     std::vector<char> keep(n, 1);
     std::vector<std::size_t> degree(n);
     std::vector<std::uint32_t> queue;
@@ -208,9 +217,15 @@ std::size_t drop_hanging_disks(Specimen& s) {
             }
         }
     }
-    // The largest bonded cluster of what is left.
+    return keep;
+}
+
+// Of the disks kept, keeps only the largest bonded cluster.
+void keep_largest_cluster(const BondLists& bonded, std::vector<char>& keep) {
+    const std::size_t n = bonded.size();
     std::vector<std::int64_t> cluster(n, -1);
     std::vector<std::size_t> size;
+    std::vector<std::uint32_t> queue;
     for (std::uint32_t i = 0; i < n; ++i) {
         if (!keep[i] || cluster[i] >= 0) continue;
         const auto id = static_cast<std::int64_t>(size.size());
@@ -230,11 +245,17 @@ std::size_t drop_hanging_disks(Specimen& s) {
         }
     }
     const auto largest = static_cast<std::int64_t>(std::max_element(size.begin(), size.end()) - size.begin());
-    std::size_t dropped = 0;
-    for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t i = 0; i < n; ++i)
         if (keep[i] && cluster[i] != largest) keep[i] = 0;
-        if (!keep[i]) ++dropped;
-    }
+}
+
+}  // namespace
+
+std::size_t drop_hanging_disks(Specimen& s) {
+    const BondLists bonded = bond_lists(s);
+    std::vector<char> keep = peel_below_two_bonds(bonded);
+    keep_largest_cluster(bonded, keep);
+    const auto dropped = static_cast<std::size_t>(std::count(keep.begin(), keep.end(), 0));
     if (dropped > 0) s = subset(s, keep);
     return dropped;
 }
