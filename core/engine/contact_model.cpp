@@ -15,15 +15,10 @@ double dashpot_timestep_factor(double beta) {
     return 1.0 / (std::sqrt(1.0 + beta * beta) + beta);
 }
 
-namespace {
-
-// Timestep stiffness of a spring with a lagged dashpot: k / (sqrt(1+b^2) - b)^2 (physics.md §7).
-double inflated(double k, double beta) {
+double dashpot_inflated(double k, double beta) {
     const double f = dashpot_timestep_factor(beta);
     return k / (f * f);
 }
-
-}  // namespace
 
 double contact_mass(double m1, double m2) {
     if (std::isinf(m1) && std::isinf(m2)) return 0.0;  // nothing free to damp
@@ -44,8 +39,8 @@ ContactConfig mix_ball_ball(const ContactModelDef& def, double r1, double r2, do
     c.cn = 2.0 * lin.dp_nratio * std::sqrt(mc * c.kn);
     c.cs = 2.0 * lin.dp_sratio * std::sqrt(mc * c.ks);
     c.fric = lin.fric;
-    c.dt_kn = inflated(c.kn, lin.dp_nratio);
-    c.dt_ks = inflated(c.ks, lin.dp_sratio);
+    c.dt_kn = dashpot_inflated(c.kn, lin.dp_nratio);
+    c.dt_ks = dashpot_inflated(c.ks, lin.dp_sratio);
     c.dp_mode = static_cast<std::uint8_t>(lin.dp_mode);
     c.lin_mode = static_cast<std::uint8_t>(lin.lin_mode);
     return c;
@@ -60,22 +55,20 @@ ContactConfig mix_ball_wall(const WallMaterial& wall, double r, double m) {
     c.cn = 2.0 * wall.dp_nratio * std::sqrt(m * c.kn);
     c.cs = 2.0 * wall.dp_sratio * std::sqrt(m * c.ks);
     c.fric = wall.fric;
-    c.dt_kn = inflated(c.kn, wall.dp_nratio);
-    c.dt_ks = inflated(c.ks, wall.dp_sratio);
+    c.dt_kn = dashpot_inflated(c.kn, wall.dp_nratio);
+    c.dt_ks = dashpot_inflated(c.ks, wall.dp_sratio);
     return c;
 }
 
 void install_bond(const BondDef& def, double r1, double r2, double ten, double coh,
                   ContactConfig& cfg, ContactState& st) {
-    const double rbar = def.pb_rmul * std::min(r1, r2);
-    const double kbar_n = def.pb_emod / (r1 + r2);  // [Pa/m]
-    const double kbar_s = kbar_n / def.pb_kratio;
-    cfg.pb_radius = rbar;
-    cfg.pb_area = 2.0 * rbar;
-    cfg.pb_inertia = 2.0 / 3.0 * rbar * rbar * rbar;
-    cfg.pb_kn_area = kbar_n * cfg.pb_area;
-    cfg.pb_ks_area = kbar_s * cfg.pb_area;
-    cfg.pb_kn_inertia = kbar_n * cfg.pb_inertia;
+    const BondGeometry g = bond_geometry(def.pb_rmul, def.pb_emod, def.pb_kratio, r1, r2);
+    cfg.pb_radius = g.radius;
+    cfg.pb_area = g.area;
+    cfg.pb_inertia = g.inertia;
+    cfg.pb_kn_area = g.kn_area;
+    cfg.pb_ks_area = g.ks_area;
+    cfg.pb_kn_inertia = g.kn_inertia;
     cfg.pb_ten = ten;
     cfg.pb_coh = coh;
     cfg.pb_tan_fa = std::tan(def.pb_fa * std::numbers::pi / 180.0);

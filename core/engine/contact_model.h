@@ -153,12 +153,40 @@ ContactConfig mix_ball_ball(const ContactModelDef& def, double r1, double r2, do
 double contact_mass(double m1, double m2);
 ContactConfig mix_ball_wall(const WallMaterial& wall, double r, double m);
 
+// The geometry and stiffness of a parallel bond between disks of radii r1, r2 (physics.md §1.3,
+// t = 1 m). One function for install_bond and for the step loop, which derives them from the
+// radii instead of storing them (issue 12): the same operations in the same order, so the same
+// bits. Symmetric in r1, r2.
+struct BondGeometry {
+    double radius;      // [m] Rbar = lambda min(R1, R2)
+    double area;        // [m^2] Abar = 2 Rbar t
+    double inertia;     // [m^4] Ibar = 2/3 Rbar^3 t
+    double kn_area;     // [N/m] kbar_n Abar
+    double ks_area;     // [N/m] kbar_s Abar
+    double kn_inertia;  // [N m/rad] kbar_n Ibar
+};
+inline BondGeometry bond_geometry(double pb_rmul, double pb_emod, double pb_kratio, double r1, double r2) {
+    BondGeometry g;
+    g.radius = pb_rmul * (r2 < r1 ? r2 : r1);
+    const double kbar_n = pb_emod / (r1 + r2);  // [Pa/m]
+    const double kbar_s = kbar_n / pb_kratio;
+    g.area = 2.0 * g.radius;
+    g.inertia = 2.0 / 3.0 * g.radius * g.radius * g.radius;
+    g.kn_area = kbar_n * g.area;
+    g.ks_area = kbar_s * g.area;
+    g.kn_inertia = kbar_n * g.inertia;
+    return g;
+}
+
 // Installs a stress-free parallel bond with the given strengths (physics.md §1.3).
 void install_bond(const BondDef& def, double r1, double r2, double ten, double coh,
                   ContactConfig& cfg, ContactState& st);
 
 // sqrt(1+beta^2) - beta: the damped central-difference stability factor (physics.md §7).
 double dashpot_timestep_factor(double beta);
+// Timestep stiffness of a spring k [N/m] with a lagged dashpot of ratio beta:
+// k / (sqrt(1+b^2) - b)^2 (physics.md §7).
+double dashpot_inflated(double k, double beta);
 
 // Stored elastic energies of one contact [J].
 double linear_strain_energy(const ContactConfig& cfg, const ContactState& st);

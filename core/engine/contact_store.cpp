@@ -1,5 +1,7 @@
 #include "core/engine/contact_store.h"
 
+#include "core/engine/neighbor_grid.h"
+
 #include <cmath>
 #include <numbers>
 
@@ -8,6 +10,11 @@ namespace demcal {
 ModelConstants ModelConstants::of(const ContactModelDef& m) {
     ModelConstants c;
     c.fric = m.linear.fric;
+    c.dp_nratio = m.linear.dp_nratio;
+    c.dp_sratio = m.linear.dp_sratio;
+    c.pb_rmul = m.bond.pb_rmul;
+    c.pb_emod = m.bond.pb_emod;
+    c.pb_kratio = m.bond.pb_kratio;
     // the same expression install_bond uses, so the value is the one a ContactConfig held
     c.pb_tan_fa = std::tan(m.bond.pb_fa * std::numbers::pi / 180.0);
     c.pb_mcf = m.bond.pb_mcf;
@@ -16,7 +23,12 @@ ModelConstants ModelConstants::of(const ContactModelDef& m) {
     return c;
 }
 
-ContactConfig ContactStore::config(std::size_t k) const {
+BondGeometry ContactStore::bond_geometry(std::size_t k, double ri, double rj) const {
+    if (hot[k].bond_state != BondState::bonded) return BondGeometry{};
+    return demcal::bond_geometry(model.pb_rmul, model.pb_emod, model.pb_kratio, ri, rj);
+}
+
+ContactConfig ContactStore::config(std::size_t k, const std::vector<double>& radius) const {
     const ContactHot& h = hot[k];
     ContactConfig c;
     c.kn = h.kn;
@@ -24,22 +36,28 @@ ContactConfig ContactStore::config(std::size_t k) const {
     c.cn = h.cn;
     c.cs = h.cs;
     c.fric = model.fric;
-    c.dt_kn = cold[k].dt_kn;
-    c.dt_ks = cold[k].dt_ks;
     c.dp_mode = model.dp_mode;
     c.lin_mode = model.lin_mode;
+    // as mix_ball_ball and install_bond computed them
+    c.dt_kn = dashpot_inflated(h.kn, model.dp_nratio);
+    c.dt_ks = dashpot_inflated(h.ks, model.dp_sratio);
     if (h.bond != no_bond) {
         const BondRecord& b = bonds[h.bond];
-        c.pb_kn_area = b.kn_area;
-        c.pb_ks_area = b.ks_area;
-        c.pb_kn_inertia = b.kn_inertia;
-        c.pb_radius = b.radius;
-        c.pb_area = 2.0 * b.radius;
-        c.pb_inertia = b.inertia;
+        const BondGeometry g = bond_geometry(k, radius[key_first(key[k])], radius[key_second(key[k])]);
+        c.pb_kn_area = g.kn_area;
+        c.pb_ks_area = g.ks_area;
+        c.pb_kn_inertia = g.kn_inertia;
+        c.pb_radius = g.radius;
+        c.pb_area = g.area;
+        c.pb_inertia = g.inertia;
         c.pb_ten = b.ten;
         c.pb_coh = b.coh;
         c.pb_tan_fa = model.pb_tan_fa;
         c.pb_mcf = model.pb_mcf;
+        if (h.bond_state == BondState::bonded) {
+            c.dt_kn += g.kn_area;
+            c.dt_ks += g.ks_area;
+        }
     }
     return c;
 }
@@ -55,10 +73,10 @@ ContactState ContactStore::state(std::size_t k) const {
         s.pb_fn = bonds[h.bond].fn;
         s.pb_fs = bonds[h.bond].fs;
         s.pb_m = bonds[h.bond].m;
+        s.e_break = bonds[h.bond].e_break;
     }
     s.e_dashpot = h.e_dashpot;
     s.e_slip = h.e_slip;
-    s.e_break = cold[k].e_break;
     s.bond = h.bond_state;
     s.slipping = h.slipping;
     s.touching = h.touching;
@@ -76,7 +94,6 @@ void ContactStore::set(std::size_t k, const ContactConfig& cfg, const ContactSta
     store_linear_state(h, st);
     h.carried = st.carried;
     h.carry_age = st.carry_age;
-    cold[k] = {cfg.dt_kn, cfg.dt_ks, st.e_break};
     if (st.bond == BondState::none) {
         h.bond = no_bond;
         return;
@@ -85,8 +102,7 @@ void ContactStore::set(std::size_t k, const ContactConfig& cfg, const ContactSta
         h.bond = static_cast<std::uint32_t>(bonds.size());
         bonds.emplace_back();
     }
-    bonds[h.bond] = {cfg.pb_kn_area, cfg.pb_ks_area, cfg.pb_kn_inertia, cfg.pb_radius, cfg.pb_inertia,
-                     cfg.pb_ten,     cfg.pb_coh,     st.pb_fn,          st.pb_fs,      st.pb_m};
+    bonds[h.bond] = {cfg.pb_ten, cfg.pb_coh, st.pb_fn, st.pb_fs, st.pb_m, st.e_break};
 }
 
 void ContactStore::init_entry(std::size_t k, std::uint64_t pair, const ContactConfig& cfg) {
@@ -96,16 +112,15 @@ void ContactStore::init_entry(std::size_t k, std::uint64_t pair, const ContactCo
     hot[k].ks = cfg.ks;
     hot[k].cn = cfg.cn;
     hot[k].cs = cfg.cs;
-    cold[k] = {cfg.dt_kn, cfg.dt_ks, 0.0};
 }
 
-PairList ContactStore::to_pair_list() const {
+PairList ContactStore::to_pair_list(const std::vector<double>& radius) const {
     PairList l;
     l.key = key;
     l.config.reserve(size());
     l.state.reserve(size());
     for (std::size_t k = 0; k < size(); ++k) {
-        l.config.push_back(config(k));
+        l.config.push_back(config(k, radius));
         l.state.push_back(state(k));
     }
     return l;
@@ -155,7 +170,7 @@ void ContactStore::repack_bonds() {
 
 std::size_t ContactStore::memory_bytes() const {
     return key.capacity() * sizeof(key[0]) + hot.capacity() * sizeof(ContactHot) +
-           cold.capacity() * sizeof(ContactCold) + bonds.capacity() * sizeof(BondRecord);
+           bonds.capacity() * sizeof(BondRecord);
 }
 
 }  // namespace demcal

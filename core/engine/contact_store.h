@@ -5,18 +5,23 @@
 // Design note.
 // - PairList keeps one full ContactConfig (mixed configuration, ~150 B) and ContactState (~90 B)
 //   per contact: the form a saved specimen, the ball-wall contacts and the closed-form tests use.
-// - ContactStore keeps per ball-ball contact only what differs between contacts and what the
-//   force loop reads: the key, a 96-byte ContactHot (the four mixed stiffness/dashpot
-//   coefficients and the linear state), and apart from it the cold ContactCold (timestep
-//   stiffness, released bond energy) that the loop never reads. What is the same for every
-//   ball-ball contact (friction, dp_mode, lin_mode, tan of the bond friction angle, pb_mcf) is
-//   the world's model (World::set_model re-mixes every contact, so they cannot differ), kept once
-//   in ModelConstants. A bond's configuration and state (80 B) live in `bonds`, referenced from
-//   its contact, in contact order, so an unbonded contact carries no bond bytes and a bonded
-//   one reads both records front to back. The bond area 2 Rbar is not stored: 2 Rbar is exact.
-// - Nothing is derived that was mixed once: the stored values are the ones the old ContactConfig
-//   held, bit for bit (a stiffness derived from today's radii would differ from one mixed when a
-//   genesis disk was smaller, and change results).
+// - ContactStore keeps per ball-ball contact only what differs between contacts and cannot be
+//   derived exactly: the key and a 96-byte ContactHot (the four mixed stiffness/dashpot
+//   coefficients and the linear state). What is the same for every ball-ball contact (friction,
+//   modes, the bond constants) is the world's model (World::set_model re-mixes every contact, so
+//   they cannot differ), kept once in ModelConstants. A bond keeps its strengths, its forces and
+//   the energy it released (48 B) in `bonds`, referenced from its contact, in contact order, so
+//   an unbonded contact carries no bond bytes and a bonded one reads both records front to back.
+// - Derived, not stored (issue 12): a bond's geometry and stiffness are bond_geometry() of the
+//   two radii, recomputed by the step loop with the expressions install_bond used, so the bits
+//   are the stored ones (bonds are installed after genesis has stopped changing radii; nothing
+//   changes a radius after). The timestep stiffness is dashpot_inflated(k, beta) plus the intact
+//   bond's, as mixing computed it. That saved 56 B per bonded contact (80 -> 48 B per bond, and
+//   the 24-byte cold record). A broken bond's timestep stiffness is now exactly the linear
+//   one; it was (k + kbar A) - kbar A, which could differ in the last bit.
+// - Stored, not derived: kn, ks (genesis grows radii under existing contacts: a stiffness from
+//   today's radii would differ from the one mixed when a disk was smaller) and cn, cs (they
+//   depend on the masses, which fixing a disk changes under existing contacts).
 // - Rejected: structure of arrays for contacts (the loop is scalar and reads every field of a
 //   contact: one 96-byte record is one or two cache lines, twenty arrays are twenty streams);
 //   single precision for stored forces (not bit-identical); renumbering the bodies inside the
@@ -61,6 +66,11 @@ struct PairList {
 // What every ball-ball contact shares: the world's model.
 struct ModelConstants {
     double fric = 0.0;          // [-]
+    double dp_nratio = 0.0;     // [-] beta_n (timestep stiffness)
+    double dp_sratio = 0.0;     // [-] beta_s
+    double pb_rmul = 1.0;       // [-] bond radius multiplier
+    double pb_emod = 0.0;       // [Pa] bond effective modulus
+    double pb_kratio = 1.0;     // [-]
     double pb_tan_fa = 0.0;     // [-] tan(bond friction angle)
     double pb_mcf = 1.0;        // [-]
     std::uint8_t dp_mode = 0;
@@ -106,47 +116,39 @@ inline void store_linear_state(ContactHot& h, const State& st) {
     h.touching = st.touching;
 }
 
-// The part read only when the timestep is recomputed, or when the energy is summed.
-struct ContactCold {
-    double dt_kn = 0.0;    // [N/m] normal stiffness for the timestep, incl. dashpot inflation
-    double dt_ks = 0.0;    // [N/m] shear stiffness for the timestep
-    double e_break = 0.0;  // [J] bond strain energy released when the bond broke
-};
-
-// A parallel bond: its configuration and state (physics.md §1.3). Kept after the bond broke
-// (stiffness zeroed, strengths kept, as ContactConfig kept them) until its contact is retired.
+// A parallel bond's state and strengths (physics.md §1.3); its geometry is bond_geometry() of
+// the radii. Kept after the bond broke (forces zero, strengths kept, as ContactConfig kept them,
+// and the strain energy it released) until its contact is retired.
 struct BondRecord {
-    double kn_area = 0.0;     // [N/m] kbar_n * Abar
-    double ks_area = 0.0;     // [N/m] kbar_s * Abar
-    double kn_inertia = 0.0;  // [N m/rad] kbar_n * Ibar
-    double radius = 0.0;      // [m] Rbar (Abar = 2 Rbar t)
-    double inertia = 0.0;     // [m^4] Ibar
     double ten = 0.0;         // [Pa] tensile strength of this bond
     double coh = 0.0;         // [Pa] cohesion of this bond
     double fn = 0.0;          // [N] bond normal force (compression-positive)
     double fs = 0.0;          // [N] bond shear force
     double m = 0.0;           // [N m] bond moment
+    double e_break = 0.0;     // [J] bond strain energy released when the bond broke
 };
 
 class ContactStore {
 public:
     std::vector<std::uint64_t> key;  // (i << 32) | j, i < j, sorted ascending
     std::vector<ContactHot> hot;
-    std::vector<ContactCold> cold;
     std::vector<BondRecord> bonds;   // in the order of their contacts (repack_bonds)
     ModelConstants model;
 
     std::size_t size() const { return key.size(); }
-    void clear() { key.clear(); hot.clear(); cold.clear(); bonds.clear(); }
+    void clear() { key.clear(); hot.clear(); bonds.clear(); }
 
-    // The exchange form of contact k, as ContactConfig / ContactState held it.
-    ContactConfig config(std::size_t k) const;
+    // Contact k's intact bond between disks of radii ri, rj (zero when it has none).
+    BondGeometry bond_geometry(std::size_t k, double ri, double rj) const;
+    // The exchange form of contact k, as ContactConfig / ContactState held it; radius: the
+    // bodies' radii (the derived part of the configuration).
+    ContactConfig config(std::size_t k, const std::vector<double>& radius) const;
     ContactState state(std::size_t k) const;
     BondState bond_state(std::size_t k) const { return hot[k].bond_state; }
     // Overwrites contact k from the exchange form (a bond record is added when needed: call
-    // repack_bonds() after a batch of these).
+    // repack_bonds() after a batch of these). The derived part of cfg is not read.
     void set(std::size_t k, const ContactConfig& cfg, const ContactState& st);
-    PairList to_pair_list() const;
+    PairList to_pair_list(const std::vector<double>& radius) const;
     void assign(const PairList& list);
     // Puts the bond records in contact order and drops those no contact refers to. In place
     // when they already are in order (after a merge), through a scratch copy otherwise.
@@ -158,13 +160,12 @@ public:
     void move_entry(std::size_t from, std::size_t to) {
         key[to] = key[from];
         hot[to] = hot[from];
-        cold[to] = cold[from];
     }
-    void resize(std::size_t n) { key.resize(n); hot.resize(n); cold.resize(n); }
+    void resize(std::size_t n) { key.resize(n); hot.resize(n); }
     void init_entry(std::size_t k, std::uint64_t pair, const ContactConfig& cfg);
     double retired_dashpot(std::size_t k) const { return hot[k].e_dashpot; }
     double retired_slip(std::size_t k) const { return hot[k].e_slip; }
-    double retired_break(std::size_t k) const { return cold[k].e_break; }
+    double retired_break(std::size_t k) const { return hot[k].bond == no_bond ? 0.0 : bonds[hot[k].bond].e_break; }
 };
 
 }  // namespace demcal

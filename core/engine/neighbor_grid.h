@@ -3,6 +3,7 @@
 // Cells are at least 2 R_max + margin wide, so every candidate pair lies in the same or an
 // adjacent cell. Periodic along x when asked (minimum image). Buffers are kept between calls.
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <utility>
@@ -19,6 +20,11 @@ public:
     void find_pairs(const Bodies& bodies, double margin,
                     const std::optional<std::pair<double, double>>& periodic_x,
                     std::vector<std::uint64_t>& pairs);
+    // Bytes held by the kept buffers (capacity).
+    std::size_t memory_bytes() const {
+        return (cell_of_.capacity() + cell_start_.capacity() + sorted_.capacity() + cursor_.capacity()) *
+               sizeof(std::uint32_t);
+    }
 
 private:
     std::vector<std::uint32_t> cell_of_;     // body -> cell

@@ -11,7 +11,7 @@ namespace demcal {
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 __attribute__((target_clones("avx2", "default")))
 #endif
-void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest) {
+void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest, const BondStiffness& bond) {
     // Every line is the scalar formula it replaced, operand for operand (same rounding).
 #pragma omp simd
     for (std::size_t k = 0; k < n; ++k) {
@@ -46,6 +46,12 @@ void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest) {
         g.d_dn[k] = d_dn;
         g.d_ds[k] = d_ds;
         g.d_theta[k] = d_theta;
+        const BondGeometry pb = bond_geometry(bond.pb_rmul, bond.pb_emod, bond.pb_kratio, g.ri[k], g.rj[k]);
+        g.pb_radius[k] = pb.radius;
+        g.pb_inertia[k] = pb.inertia;
+        g.pb_kn_area[k] = pb.kn_area;
+        g.pb_ks_area[k] = pb.ks_area;
+        g.pb_kn_inertia[k] = pb.kn_inertia;
     }
     if (at_rest) {
         for (std::size_t k = 0; k < n; ++k) g.d_dn[k] = g.d_ds[k] = g.d_theta[k] = 0.0;

@@ -20,6 +20,7 @@
 #include <cstdint>
 
 #include "core/engine/bodies.h"
+#include "core/engine/contact_model.h"
 #include "core/engine/min_image.h"
 #include "core/engine/neighbor_grid.h"
 
@@ -39,6 +40,19 @@ struct GeometryBlock {
     double d_dn[capacity];                // [m] exact change of the gap, positive when closing
     double d_ds[capacity];                // [m] shear displacement increment along t = n turned +90°
     double d_theta[capacity];             // [rad] (omega_j - omega_i) dt
+    // a bond's geometry and stiffness between the two disks (bond_geometry, contact_model.h)
+    double pb_radius[capacity];           // [m]
+    double pb_inertia[capacity];          // [m^4]
+    double pb_kn_area[capacity];          // [N/m]
+    double pb_ks_area[capacity];          // [N/m]
+    double pb_kn_inertia[capacity];       // [N m/rad]
+};
+
+// The bond constants block_geometry needs (the world's model).
+struct BondStiffness {
+    double pb_rmul = 1.0;    // [-]
+    double pb_emod = 0.0;    // [Pa]
+    double pb_kratio = 1.0;  // [-]
 };
 
 // Loads contacts c0 .. c0 + n (n <= capacity) of the key list into block slots 0 .. n.
@@ -62,7 +76,9 @@ inline void gather_block(const Bodies& b, const std::uint64_t* keys, std::size_t
 }
 
 // Fills the outputs of slots 0 .. n from their inputs. at_rest: a force evaluation of the current
-// configuration without motion (every increment zero).
-void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest);
+// configuration without motion (every increment zero). The bond geometry is filled for every
+// slot, bonded or not (it is derived, not stored: contact_store.h): its two divisions and eight
+// products cost, in vector lanes, a fraction of the scalar ones.
+void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest, const BondStiffness& bond);
 
 }  // namespace demcal

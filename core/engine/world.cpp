@@ -146,6 +146,23 @@ void World::clear_contacts() {
 }
 
 void World::restore_contacts(const PairList& contacts) {
+    // The store derives a bond's geometry from its disks' radii (contact_store.h): a saved bond
+    // whose geometry is not that one (radii changed after bonding, another model) would silently
+    // get other stiffnesses, so it is refused.
+    const BondDef& bd = settings_.model.bond;
+    for (std::size_t k = 0; k < contacts.size(); ++k) {
+        if (contacts.state[k].bond != BondState::bonded) continue;
+        const auto i = key_first(contacts.key[k]), j = key_second(contacts.key[k]);
+        if (i >= bodies_.size() || j >= bodies_.size())
+            throw InputError("/contacts", "contact " + std::to_string(k) + " refers to a disk that does not exist");
+        const BondGeometry g = bond_geometry(bd.pb_rmul, bd.pb_emod, bd.pb_kratio, bodies_.radius[i], bodies_.radius[j]);
+        const ContactConfig& c = contacts.config[k];
+        if (g.radius != c.pb_radius || g.kn_area != c.pb_kn_area || g.ks_area != c.pb_ks_area ||
+            g.kn_inertia != c.pb_kn_inertia)
+            throw InputError("/contacts", "bond " + std::to_string(i) + "-" + std::to_string(j) +
+                                              ": its saved geometry is not the one its disks' radii and the "
+                                              "model give (radii changed after bonding?)");
+    }
     contacts_.model = ModelConstants::of(settings_.model);
     contacts_.assign(contacts);
     rebuild();
@@ -198,6 +215,9 @@ void World::merge_candidates(List& list, bool keep_bonded, Mix&& mix) {
             list.init_entry(o, fresh_[j], mix(fresh_[j]));
         }
     }
+    // The new keys are few after the first build: its capacity (a key per contact) is released.
+    fresh_.clear();
+    fresh_.shrink_to_fit();
 }
 
 namespace {
@@ -221,13 +241,13 @@ double normal_deviate(std::mt19937_64& rng) {
 
 // Installs a parallel bond on contact c with its strengths drawn from bd (normal deviates from
 // rng, clipped at 0). The caller calls repack_bonds() once after a batch.
-void bond_contact(ContactStore& contacts, std::size_t c, const BondDef& bd, double r1, double r2,
+void bond_contact(ContactStore& contacts, std::size_t c, const BondDef& bd, const std::vector<double>& radius,
                   std::mt19937_64& rng) {
     const double ten = std::max(0.0, bd.pb_ten + bd.pb_ten_sd * normal_deviate(rng));
     const double coh = std::max(0.0, bd.pb_coh + bd.pb_coh_sd * normal_deviate(rng));
-    ContactConfig cfg = contacts.config(c);
+    ContactConfig cfg = contacts.config(c, radius);
     ContactState st = contacts.state(c);
-    install_bond(bd, r1, r2, ten, coh, cfg, st);
+    install_bond(bd, radius[key_first(contacts.key[c])], radius[key_second(contacts.key[c])], ten, coh, cfg, st);
     contacts.set(c, cfg, st);
 }
 
@@ -308,7 +328,7 @@ void World::compute_timestep() {
         crot_sum[i] += cfg.cs * r2;
     };
     for (std::size_t c = 0; c < contacts_.size(); ++c) {
-        const ContactConfig cfg = contacts_.config(c);
+        const ContactConfig cfg = contacts_.config(c, bodies_.radius);
         add(key_first(contacts_.key[c]), cfg);
         add(key_second(contacts_.key[c]), cfg);
     }
@@ -363,8 +383,7 @@ std::size_t World::install_bonds(double gap_max, std::uint64_t seed) {
     contacts_.bonds.reserve(contacts_.bonds.size() + new_records);
     for (std::size_t c = 0; c < contacts_.size(); ++c) {
         if (!qualifies(c)) continue;
-        const auto i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
-        bond_contact(contacts_, c, bd, bodies_.radius[i], bodies_.radius[j], rng);
+        bond_contact(contacts_, c, bd, bodies_.radius, rng);
         ++installed;
     }
     contacts_.repack_bonds();
@@ -382,13 +401,12 @@ bool World::install_bond(std::uint32_t i, std::uint32_t j, std::uint64_t seed) {
     if (it == contacts_.key.end() || *it != key) {
         contacts_.key.insert(it, key);
         contacts_.hot.insert(contacts_.hot.begin() + static_cast<long>(c), ContactHot{});
-        contacts_.cold.insert(contacts_.cold.begin() + static_cast<long>(c), ContactCold{});
         contacts_.init_entry(c, key, mix_ball_ball(settings_.model, bodies_.radius[i], bodies_.radius[j],
                                                    inertial_mass(i), inertial_mass(j)));
     }
     std::mt19937_64 rng(seed ^ key);
     const BondDef& bd = settings_.model.bond;
-    bond_contact(contacts_, c, bd, bodies_.radius[i], bodies_.radius[j], rng);
+    bond_contact(contacts_, c, bd, bodies_.radius, rng);
     contacts_.repack_bonds();
     owner_split_.clear();  // the contact list changed
     compute_timestep();
@@ -400,7 +418,7 @@ void World::set_model(const ContactModelDef& model) {
     contacts_.model = ModelConstants::of(model);
     for (std::size_t c = 0; c < contacts_.size(); ++c) {
         const auto i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
-        const ContactConfig old = contacts_.config(c);
+        const ContactConfig old = contacts_.config(c, bodies_.radius);
         ContactState st = contacts_.state(c);
         ContactConfig cfg =
             mix_ball_ball(model, bodies_.radius[i], bodies_.radius[j], inertial_mass(i), inertial_mass(j));
@@ -503,20 +521,20 @@ void World::detect() {
 namespace {
 
 // The kernel on contact h (and its bond record, if bonded) with geometry g: loads the kernel's
-// views, runs it, writes the state back. Returns the resultant; fn_old is the linear normal
-// force before the update, was_touching the linear part's state before it.
-inline ContactResultant advance_contact(ContactHot& h, BondRecord* bonds, ContactCold& cold,
-                                        const ModelConstants& model, const ContactKinematics& kin) {
+// views, runs it, writes the state back. Returns the resultant. The bond's geometry is derived
+// in slot k of the block (contact_store.h).
+inline ContactResultant advance_contact(ContactHot& h, BondRecord* bonds, const ModelConstants& model,
+                                        const GeometryBlock& geo, std::size_t k, const ContactKinematics& kin) {
     HotConfig cfg{h.kn, h.ks, h.cn, h.cs, model.fric, model.dp_mode, model.lin_mode};
     HotState st{h.fn, h.fs, h.fdn, h.fds, h.e_dashpot, h.e_slip, h.bond_state, h.slipping, h.touching};
     BondRecord* bond = h.bond_state == BondState::bonded ? &bonds[h.bond] : nullptr;
     if (bond) {
-        cfg.pb_kn_area = bond->kn_area;
-        cfg.pb_ks_area = bond->ks_area;
-        cfg.pb_kn_inertia = bond->kn_inertia;
-        cfg.pb_radius = bond->radius;
-        cfg.pb_area = 2.0 * bond->radius;
-        cfg.pb_inertia = bond->inertia;
+        cfg.pb_kn_area = geo.pb_kn_area[k];
+        cfg.pb_ks_area = geo.pb_ks_area[k];
+        cfg.pb_kn_inertia = geo.pb_kn_inertia[k];
+        cfg.pb_radius = geo.pb_radius[k];
+        cfg.pb_area = 2.0 * geo.pb_radius[k];  // exact, as bond_geometry's
+        cfg.pb_inertia = geo.pb_inertia[k];
         cfg.pb_ten = bond->ten;
         cfg.pb_coh = bond->coh;
         cfg.pb_tan_fa = model.pb_tan_fa;
@@ -531,12 +549,12 @@ inline ContactResultant advance_contact(ContactHot& h, BondRecord* bonds, Contac
         bond->fn = st.pb_fn;
         bond->fs = st.pb_fs;
         bond->m = st.pb_m;
-        if (r.broke) cold.e_break += st.e_break;  // st.e_break started at 0: exact
+        if (r.broke) bond->e_break += st.e_break;  // st.e_break started at 0: exact
     }
     return r;
 }
 
-// Contacts per block of the force stage: the geometry of a block (pair_geometry.h, 144 B per
+// Contacts per block of the force stage: the geometry of a block (pair_geometry.h, 184 B per
 // contact) stays in L1 between the two passes.
 constexpr std::size_t force_block = GeometryBlock::capacity;
 
@@ -613,9 +631,9 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
     const std::size_t nc = contacts_.size();
     const std::uint64_t* keys = contacts_.key.data();
     ContactHot* hots = contacts_.hot.data();
-    ContactCold* colds = contacts_.cold.data();
     BondRecord* bonds = contacts_.bonds.data();
     const ModelConstants model = contacts_.model;
+    const BondStiffness bond_stiffness{model.pb_rmul, model.pb_emod, model.pb_kratio};
     const bool periodic = settings_.periodic_x.has_value();
     const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
     ForceScratch& mine = scratch_[me];
@@ -633,7 +651,7 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
     for (std::size_t blk = blk0; blk < blk1; ++blk) {
         const std::size_t c0 = blk * force_block, c1 = std::min(nc, c0 + force_block);
         gather_block(b, keys, c0, c1 - c0, periodic, period, geo);
-        block_geometry(geo, c1 - c0, dt, at_rest_);
+        block_geometry(geo, c1 - c0, dt, at_rest_, bond_stiffness);
         for (std::size_t c = c0; c < c1; ++c) {
             const std::size_t k = c - c0;
             ContactHot& h = hots[c];
@@ -645,7 +663,7 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
             const bool was_touching = h.touching;
             const double fn_old = h.fn;
             const ContactKinematics kin{geo.gap[k], geo.d_dn[k], geo.d_ds[k], geo.d_theta[k], dt};
-            const ContactResultant r = advance_contact(h, bonds, colds[c], model, kin);
+            const ContactResultant r = advance_contact(h, bonds, model, geo, k, kin);
             const bool switched = h.touching != was_touching;
             const Vec2 n{geo.nx[k], geo.ny[k]};
             if ((switched || h.carried != 0.0f) && !at_rest_ && h.kn > 0.0)
@@ -977,24 +995,9 @@ void World::damping(int threads) {
     }
 }
 
-void World::clear_broken_bond_configs() {
-    for (std::size_t c = 0; c < contacts_.size(); ++c) {
-        const ContactHot& h = contacts_.hot[c];
-        if (h.bond == no_bond || h.bond_state == BondState::bonded) continue;
-        BondRecord& bond = contacts_.bonds[h.bond];
-        if (bond.radius > 0.0) {  // Abar = 2 Rbar > 0
-            contacts_.cold[c].dt_kn -= bond.kn_area;
-            contacts_.cold[c].dt_ks -= bond.ks_area;
-            bond.kn_area = bond.ks_area = bond.kn_inertia = 0.0;
-            bond.inertia = bond.radius = 0.0;
-        }
-    }
-}
-
 void World::measure(const RunContext& ctx) {
     if (bonds_broke_) {
         // The stiffness dropped: the timestep may grow (physics.md §1.3).
-        clear_broken_bond_configs();
         compute_timestep();
         bonds_broke_ = false;
     }
@@ -1067,7 +1070,7 @@ EnergyLedger World::energy() const {
         e.slip += st.e_slip;
         e.bond_break += st.e_break;
     };
-    for (std::size_t c = 0; c < contacts_.size(); ++c) add(contacts_.config(c), contacts_.state(c));
+    for (std::size_t c = 0; c < contacts_.size(); ++c) add(contacts_.config(c, bodies_.radius), contacts_.state(c));
     for (std::size_t c = 0; c < wall_contacts_.size(); ++c) add(wall_contacts_.config[c], wall_contacts_.state[c]);
     e.strain_linear += e_switch_pending_;
     e.dashpot += e_retired_dashpot_;
@@ -1087,7 +1090,8 @@ std::size_t World::memory_bytes() const {
     n += bytes(wall_contacts_.key) + bytes(wall_contacts_.config) + bytes(wall_contacts_.state);
     n += bytes(switched_) + bytes(constrained_);
     for (const ForceScratch& s : scratch_) n += bytes(s.switched) + bytes(s.shared);
-    n += bytes(candidates_) + bytes(fresh_) + bytes(force_owner_);
+    n += bytes(candidates_) + bytes(fresh_) + bytes(force_owner_) + bytes(split_) + bytes(owner_split_);
+    n += grid_.memory_bytes();
     return n;
 }
 

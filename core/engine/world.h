@@ -160,8 +160,11 @@ public:
     // Stable timestep estimate without the safety factor [s]: the stiffest closed contact or bond
     // (every contact within the margin counted closed), inflated for its dashpot (README physics notes).
     double critical_timestep() const { return dt_critical_; }
-    // Ball-ball contacts (compact layout; config(k) / state(k) give the exchange form).
+    // Ball-ball contacts (compact layout; contact_config(k) / contacts().state(k) give the
+    // exchange form, contact_list() all of it).
     const ContactStore& contacts() const { return contacts_; }
+    ContactConfig contact_config(std::size_t k) const { return contacts_.config(k, bodies_.radius); }
+    PairList contact_list() const { return contacts_.to_pair_list(bodies_.radius); }
     const PairList& wall_contacts() const { return wall_contacts_; }
     EnergyLedger energy() const;
     BondCounts bond_counts() const;
@@ -190,7 +193,8 @@ public:
     // Drops all contact state and bonds (e.g. after genesis resizes everything).
     void clear_contacts();
     // Replaces the ball-ball contact list (keys sorted ascending, configs and states as saved
-    // by contacts().to_pair_list()) and rebuilds around it: restores a saved specimen exactly.
+    // by contact_list()) and rebuilds around it: restores a saved specimen exactly. Throws
+    // InputError when a bond's saved geometry is not the one its disks' radii give.
     void restore_contacts(const PairList& contacts);
 
 private:
@@ -226,7 +230,6 @@ private:
     void accumulate_retired(const List& list, std::size_t k);
     template <class List, class Mix>
     void merge_candidates(List& list, bool keep_bonded, Mix&& mix);
-    void clear_broken_bond_configs();
 
     WorldSettings settings_;
     Bodies bodies_;

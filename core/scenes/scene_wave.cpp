@@ -109,8 +109,8 @@ double affine_p_modulus(const World& w, double area) {
         const double ny2 = l.y * l.y / len2, nx2 = l.x * l.x / len2;
         const bool active = c.state(k).bond == BondState::bonded || c.state(k).fn > 0.0;
         if (!active) continue;
-        m += len2 * ((c.config(k).kn + c.config(k).pb_kn_area) * ny2 * ny2 +
-                     (c.config(k).ks + c.config(k).pb_ks_area) * nx2 * ny2);
+        const ContactConfig g = w.contact_config(k);
+        m += len2 * ((g.kn + g.pb_kn_area) * ny2 * ny2 + (g.ks + g.pb_ks_area) * nx2 * ny2);
     }
     return m / area;
 }
@@ -125,10 +125,11 @@ ContactMeans contact_means(const World& w) {
     const auto& c = w.contacts();
     for (std::size_t k = 0; k < c.size(); ++k) {
         if (!(c.state(k).bond == BondState::bonded || c.state(k).fn > 0.0)) continue;
-        m.kn += c.config(k).kn + c.config(k).pb_kn_area;
-        m.ks += c.config(k).ks + c.config(k).pb_ks_area;
-        m.cn += c.config(k).cn;
-        m.cs += c.config(k).cs;
+        const ContactConfig g = w.contact_config(k);
+        m.kn += g.kn + g.pb_kn_area;
+        m.ks += g.ks + g.pb_ks_area;
+        m.cn += g.cn;
+        m.cs += g.cs;
         ++n;
     }
     if (n) {
@@ -148,8 +149,8 @@ std::pair<double, double> strain_energy_split(const World& w) {
     double en = 0.0, es = 0.0;
     const auto& c = w.contacts();
     for (std::size_t k = 0; k < c.size(); ++k) {
-        const ContactConfig& g = c.config(k);
-        const ContactState& s = c.state(k);
+        const ContactConfig g = w.contact_config(k);
+        const ContactState s = c.state(k);
         if (g.kn > 0.0) en += 0.5 * s.fn * s.fn / g.kn;
         if (g.ks > 0.0) es += 0.5 * s.fs * s.fs / g.ks;
         if (s.bond == BondState::bonded) {
@@ -171,7 +172,8 @@ double tau_n_per_unit_beta(const World& w) {
         if (!(c.state(k).bond == BondState::bonded || c.state(k).fn > 0.0)) continue;
         const auto i = key_first(c.key[k]), j = key_second(c.key[k]);
         const double mc = b.mass[i] * b.mass[j] / (b.mass[i] + b.mass[j]);
-        sum += 2.0 * std::sqrt(mc * c.config(k).kn) / (c.config(k).kn + c.config(k).pb_kn_area);
+        const ContactConfig g = w.contact_config(k);
+        sum += 2.0 * std::sqrt(mc * g.kn) / (g.kn + g.pb_kn_area);
         ++n;
     }
     return n ? sum / static_cast<double>(n) : 0.0;

@@ -584,7 +584,7 @@ void Genesis::bond_and_release(Specimen& out) {
     out.stats.grain_density = grain_density_;
     out.stats.steps = world_.step_count();
     out.bodies = world_.bodies();
-    out.contacts = world_.contacts().to_pair_list();
+    out.contacts = world_.contact_list();
 }
 
 Specimen Genesis::run() {

@@ -9,6 +9,7 @@ demcal_add_test(test_core_engine SOURCES
   test_sweep_calibrate.cpp
   test_extremes.cpp
   test_contact_list.cpp
+  test_contact_store.cpp
   test_timestep_estimate.cpp
   test_local_damping.cpp
   test_min_image.cpp

@@ -42,6 +42,9 @@ Reference scalar_geometry(const GeometryBlock& in, std::size_t k, double dt, boo
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+// bond constants with a kratio that does not divide exactly
+const BondStiffness bond{0.9, 55e9, 1.7};
+
 void fill_random(GeometryBlock& g, std::mt19937_64& rng) {
     std::uniform_real_distribution<double> pos(-3e-3, 3e-3), rad(0.5e-3, 1.5e-3), vel(-2.0, 2.0),
         spin(-500.0, 500.0);
@@ -70,6 +73,20 @@ void expect_block_matches(const GeometryBlock& g, std::size_t n, double dt, bool
         ASSERT_TRUE(same_bits(g.d_dn[k], r.d_dn)) << k;
         ASSERT_TRUE(same_bits(g.d_ds[k], r.d_ds)) << k;
         ASSERT_TRUE(same_bits(g.d_theta[k], r.d_theta)) << k;
+        // the bond's geometry, as install_bond computes it
+        ContactConfig cfg;
+        ContactState st;
+        BondDef def;
+        def.pb_rmul = bond.pb_rmul;
+        def.pb_emod = bond.pb_emod;
+        def.pb_kratio = bond.pb_kratio;
+        install_bond(def, g.ri[k], g.rj[k], 1e6, 1e6, cfg, st);
+        ASSERT_TRUE(same_bits(g.pb_radius[k], cfg.pb_radius)) << k;
+        ASSERT_TRUE(same_bits(g.pb_inertia[k], cfg.pb_inertia)) << k;
+        ASSERT_TRUE(same_bits(g.pb_kn_area[k], cfg.pb_kn_area)) << k;
+        ASSERT_TRUE(same_bits(g.pb_ks_area[k], cfg.pb_ks_area)) << k;
+        ASSERT_TRUE(same_bits(g.pb_kn_inertia[k], cfg.pb_kn_inertia)) << k;
+        ASSERT_TRUE(same_bits(2.0 * g.pb_radius[k], cfg.pb_area)) << k;
     }
 }
 
@@ -83,7 +100,7 @@ TEST(PairGeometry, VectorisedBlockEqualsTheScalarFormulaBitForBit) {
         // every length of the last, partial block, and the full one
         const std::size_t n = round % 2 ? GeometryBlock::capacity : 1 + static_cast<std::size_t>(round) % GeometryBlock::capacity;
         const double dt = 1e-7 * (1.0 + round % 7);
-        block_geometry(g, n, dt, false);
+        block_geometry(g, n, dt, false, bond);
         expect_block_matches(g, n, dt, false);
     }
 }
@@ -94,7 +111,7 @@ TEST(PairGeometry, CoincidentCentresTakeTheXAxisAndRestIsStill) {
     fill_random(g, rng);
     g.dx[3] = g.dy[3] = 0.0;         // coincident centres: n = (1, 0), no NaN
     g.dx[7] = 1e-200, g.dy[7] = 0.0;  // the squares underflow: dist = 0 as well
-    block_geometry(g, GeometryBlock::capacity, 1e-7, false);
+    block_geometry(g, GeometryBlock::capacity, 1e-7, false, bond);
     expect_block_matches(g, GeometryBlock::capacity, 1e-7, false);
     EXPECT_EQ(g.nx[3], 1.0);
     EXPECT_EQ(g.ny[3], 0.0);
@@ -102,7 +119,7 @@ TEST(PairGeometry, CoincidentCentresTakeTheXAxisAndRestIsStill) {
     EXPECT_TRUE(std::isfinite(g.d_dn[3]));
     // a force evaluation at rest: geometry, no increments
     fill_random(g, rng);
-    block_geometry(g, 40, 1e-7, true);
+    block_geometry(g, 40, 1e-7, true, bond);
     expect_block_matches(g, 40, 1e-7, true);
     EXPECT_EQ(g.d_dn[0], 0.0);
     EXPECT_EQ(g.d_theta[39], 0.0);

@@ -121,7 +121,7 @@ TEST(Switching, ADefectNotCancelledWithinSixteenStepsIsGivenUp) {
     for (auto& disk : d.disks) disk.fixed = dof_all;
     World w = build_world(d);
     ASSERT_EQ(w.contacts().size(), 1u);
-    PairList contacts = w.contacts().to_pair_list();
+    PairList contacts = w.contact_list();
     const float defect = 3.0e-9f;  // [J]
     contacts.state[0].carried = defect;
     contacts.state[0].carry_age = 0;
