@@ -577,8 +577,11 @@ void World::contact_forces(int threads) {
     // per-contact slots and the CSR gather over them cost 36 B per contact, written and read
     // back every step.)
     const std::size_t n_blocks = (contacts_.size() + force_block - 1) / force_block;
-    const bool parallel = threads > 1 && contacts_.size() >= parallel_min;
+    const bool eligible = threads > 1 && contacts_.size() >= parallel_min;
+    const bool one_thread = eligible && team_probe_wants_one_thread();
+    const bool parallel = eligible && !one_thread;
     const int team_asked = parallel ? threads : 1;
+    const auto t_stage = std::chrono::steady_clock::now();
     prepare_force_stage(team_asked, n_blocks);
     // One parallel region for all of it: on small models the threads' start and join, not the
     // work, was a quarter of the step.
@@ -597,6 +600,42 @@ void World::contact_forces(int threads) {
     }  // omp parallel
     if (team_asked > 1) balance_force_split(team_asked);
     join_force_stage();
+    if (eligible)
+        team_probe_record(one_thread, std::chrono::duration<double>(std::chrono::steady_clock::now() - t_stage).count());
+}
+
+// The team of the force stage (issue 12: threads on a busy machine). A body's force sum is the
+// same bits on any team (above), so the stage may change its team from step to step. When another
+// program holds a core, the team's threads wait at the join for the one that lost its core, and
+// 2 threads ran the 10 k lattice up to 1.3x slower than 1 (bench_engine, other core busy). So every
+// probe_period force stages the first probe_window run on the team and the next probe_window on
+// one thread, both timed, and the rest of the period runs on whichever was faster. On an idle
+// machine the probe costs its one-thread window: at most probe_window / probe_period (3 %) of the
+// team's gain.
+namespace {
+constexpr std::uint64_t probe_period = 1024;
+constexpr std::uint64_t probe_window = 32;
+}  // namespace
+
+bool World::team_probe_wants_one_thread() const {
+    const std::uint64_t phase = team_probe_.stage % probe_period;
+    if (phase < probe_window) return false;
+    if (phase < 2 * probe_window) return true;
+    return team_probe_.one_faster;
+}
+
+void World::team_probe_record(bool one_thread, double wall_s) {
+    // The first stage of each window is not timed: it carries the switch's one-time costs (the
+    // threads' wake-up, the owner table), which would bias the first probe.
+    const std::uint64_t phase = team_probe_.stage % probe_period;
+    if (phase > 0 && phase < probe_window) team_probe_.wall_team += wall_s;
+    else if (phase > probe_window && phase < 2 * probe_window) team_probe_.wall_one += wall_s;
+    if (phase == 2 * probe_window - 1) {
+        team_probe_.one_faster = team_probe_.wall_one < team_probe_.wall_team;
+        team_probe_.wall_team = team_probe_.wall_one = 0.0;
+    }
+    if (one_thread) ++team_probe_.on_one;
+    ++team_probe_.stage;
 }
 
 void World::prepare_force_stage(int team_asked, std::size_t n_blocks) {

@@ -186,6 +186,9 @@ public:
     // Force terms of seam bodies (touched from two threads' contact ranges) the last force stage
     // added after its loop (0 on one thread).
     std::size_t seam_terms_last_step() const { return n_seam_terms_; }
+    // Force stages that could have run on several threads and ran on one: the team probe's
+    // one-thread windows, and the steps after a probe found one thread faster (contact_forces).
+    std::uint64_t force_stages_on_one_thread() const { return team_probe_.on_one; }
     // Bytes held by the world's arrays (capacity), for the memory figures of the benchmarks.
     std::size_t memory_bytes() const;
     // Minimum-image separation x_j - x_i.
@@ -210,6 +213,8 @@ private:
     // part of contact_forces: the threads' block ranges, their load balance, the owner table
     void block_split(int team, std::size_t n_blocks, std::vector<std::size_t>& split);
     void balance_force_split(int team);
+    bool team_probe_wants_one_thread() const;
+    void team_probe_record(bool one_thread, double wall_s);
     void build_force_owners(const std::vector<std::size_t>& split);
     struct Switched;
     void record_switch(std::size_t c, ContactHot& h, bool switched, double fn_old, Vec2 n, double d_dn,
@@ -285,6 +290,14 @@ private:
     std::vector<double> balance_busy_;  // [s] per thread, since the last balance
     std::vector<double> balance_rate_;  // [blocks/s] per thread, scratch of the balance
     int balance_steps_ = 0;
+    // The force stage's choice between the team asked for and one thread (contact_forces).
+    struct TeamProbe {
+        std::uint64_t stage = 0;   // force stages that could run in parallel, so far
+        double wall_team = 0.0;    // [s] the current probe's window on the team
+        double wall_one = 0.0;     // [s] and on one thread
+        bool one_faster = false;   // the last probe's verdict
+        std::uint64_t on_one = 0;  // such stages run on one thread
+    } team_probe_;
     std::vector<Switched> switched_;
     std::size_t n_switched_ = 0;
     std::size_t n_seam_terms_ = 0;

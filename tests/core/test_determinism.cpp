@@ -68,6 +68,12 @@ TEST(Determinism, OneAndTwoThreadsAreBitIdentical) {
     EXPECT_GT(a.contacts().size(), 8192u);
     EXPECT_GT(a.switched_last_step(), 0u);
     EXPECT_EQ(a.switched_last_step(), b.switched_last_step());
+    // The force stage's team probe (World::contact_forces) ran its one-thread window, stages
+    // 32-63, inside the 2-thread run, and the rest of the run on whichever was faster: the same
+    // bits either way. Its team window (stages 0-31) always runs on the team.
+    EXPECT_EQ(a.force_stages_on_one_thread(), 0u);
+    EXPECT_GE(b.force_stages_on_one_thread(), 32u);
+    EXPECT_LE(b.force_stages_on_one_thread(), 600u - 32u);
 }
 
 TEST(Determinism, LargeModelUsesEveryParallelLoopAndStaysBitIdentical) {
@@ -104,11 +110,16 @@ TEST(Determinism, RandomBodyNumberingSplitsAcrossThreadsBitIdentically) {
         World w = build_world(d);
         RunContext ctx;
         ctx.threads = threads;
-        w.run(300, ctx);
-        if (seam_terms) *seam_terms = w.seam_terms_last_step();
+        std::size_t seams = 0;  // the most of a step (the team probe runs some steps on one thread)
+        for (int k = 0; k < 300; ++k) {
+            w.step(ctx);
+            seams = std::max(seams, w.seam_terms_last_step());
+        }
+        if (seam_terms) *seam_terms = seams;
         std::cout << "[ report ] " << threads << " threads: " << w.contacts_touching() << " touching of "
                   << w.contacts().size() << " contacts, " << w.bond_counts().intact << " bonds, "
-                  << w.seam_terms_last_step() << " seam terms\n";
+                  << seams << " seam terms (most of a step), " << w.force_stages_on_one_thread()
+                  << " force stages on one thread\n";
         return w;
     };
     std::size_t seams2 = 0, seams1 = 0;
