@@ -607,35 +607,59 @@ void World::contact_forces(int threads) {
 // The team of the force stage (issue 12: threads on a busy machine). A body's force sum is the
 // same bits on any team (above), so the stage may change its team from step to step. When another
 // program holds a core, the team's threads wait at the join for the one that lost its core, and
-// 2 threads ran the 10 k lattice up to 1.3x slower than 1 (bench_engine, other core busy). So every
-// probe_period force stages the first probe_window run on the team and the next probe_window on
-// one thread, both timed, and the rest of the period runs on whichever was faster. On an idle
-// machine the probe costs its one-thread window: at most probe_window / probe_period (3 %) of the
-// team's gain.
+// 2 threads ran the 10 k lattice up to 1.3x slower than 1 (bench_engine, other core busy). So the
+// stage probes: a window of stages on the team, as many on one thread, both timed, then
+// settled_factor times as many on whichever was faster, and again. A window lasts until its timed
+// stages took probe_time (several of the OS's time slices, so that a descheduled thread shows),
+// at most probe_stages; the first stage of each window is not timed (the switch's one-time costs:
+// the threads' wake-up, the owner table). On an idle machine the probe costs its one-thread
+// window: about 1 / settled_factor of the team's gain, also in a short run of a large model
+// (1 M disks: windows of one timed stage).
 namespace {
-constexpr std::uint64_t probe_period = 1024;
-constexpr std::uint64_t probe_window = 32;
+constexpr double probe_time = 0.02;  // [s]
+constexpr int probe_stages = 32;
+constexpr std::uint64_t settled_factor = 30;
 }  // namespace
 
 bool World::team_probe_wants_one_thread() const {
-    const std::uint64_t phase = team_probe_.stage % probe_period;
-    if (phase < probe_window) return false;
-    if (phase < 2 * probe_window) return true;
-    return team_probe_.one_faster;
+    using Phase = TeamProbe::Phase;
+    return team_probe_.phase == Phase::one_window ||
+           (team_probe_.phase == Phase::settled && team_probe_.one_faster);
 }
 
 void World::team_probe_record(bool one_thread, double wall_s) {
-    // The first stage of each window is not timed: it carries the switch's one-time costs (the
-    // threads' wake-up, the owner table), which would bias the first probe.
-    const std::uint64_t phase = team_probe_.stage % probe_period;
-    if (phase > 0 && phase < probe_window) team_probe_.wall_team += wall_s;
-    else if (phase > probe_window && phase < 2 * probe_window) team_probe_.wall_one += wall_s;
-    if (phase == 2 * probe_window - 1) {
-        team_probe_.one_faster = team_probe_.wall_one < team_probe_.wall_team;
-        team_probe_.wall_team = team_probe_.wall_one = 0.0;
+    using Phase = TeamProbe::Phase;
+    TeamProbe& p = team_probe_;
+    if (one_thread) ++p.on_one;
+    switch (p.phase) {
+        case Phase::team_window:
+            if (p.seen++ > 0) {
+                p.wall_team += wall_s;
+                ++p.timed;
+            }
+            if (p.timed >= probe_stages || (p.timed > 0 && p.wall_team >= probe_time)) {
+                p.window = p.timed;
+                p.phase = Phase::one_window;
+                p.seen = p.timed = 0;
+            }
+            break;
+        case Phase::one_window:
+            if (p.seen++ > 0) {
+                p.wall_one += wall_s;
+                ++p.timed;
+            }
+            if (p.timed >= p.window) {
+                p.one_faster = p.wall_one < p.wall_team;
+                p.phase = Phase::settled;
+                p.settled_left = settled_factor * 2 * static_cast<std::uint64_t>(p.window + 1);
+                p.wall_team = p.wall_one = 0.0;
+                p.seen = p.timed = 0;
+            }
+            break;
+        case Phase::settled:
+            if (--p.settled_left == 0) p.phase = Phase::team_window;
+            break;
     }
-    if (one_thread) ++team_probe_.on_one;
-    ++team_probe_.stage;
 }
 
 void World::prepare_force_stage(int team_asked, std::size_t n_blocks) {

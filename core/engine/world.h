@@ -292,11 +292,16 @@ private:
     int balance_steps_ = 0;
     // The force stage's choice between the team asked for and one thread (contact_forces).
     struct TeamProbe {
-        std::uint64_t stage = 0;   // force stages that could run in parallel, so far
-        double wall_team = 0.0;    // [s] the current probe's window on the team
-        double wall_one = 0.0;     // [s] and on one thread
-        bool one_faster = false;   // the last probe's verdict
-        std::uint64_t on_one = 0;  // such stages run on one thread
+        enum class Phase : std::uint8_t { team_window, one_window, settled };
+        Phase phase = Phase::team_window;
+        int seen = 0;                // stages of the current window so far (the first not timed)
+        int timed = 0;               // of them timed
+        int window = 0;              // timed stages of the last team window (the one-thread window's too)
+        double wall_team = 0.0;      // [s] the team window's timed stages
+        double wall_one = 0.0;       // [s] the one-thread window's
+        bool one_faster = false;     // the last probe's verdict
+        std::uint64_t settled_left = 0;  // stages until the next probe
+        std::uint64_t on_one = 0;    // stages that could run in parallel and ran on one thread
     } team_probe_;
     std::vector<Switched> switched_;
     std::size_t n_switched_ = 0;

@@ -68,12 +68,12 @@ TEST(Determinism, OneAndTwoThreadsAreBitIdentical) {
     EXPECT_GT(a.contacts().size(), 8192u);
     EXPECT_GT(a.switched_last_step(), 0u);
     EXPECT_EQ(a.switched_last_step(), b.switched_last_step());
-    // The force stage's team probe (World::contact_forces) ran its one-thread window, stages
-    // 32-63, inside the 2-thread run, and the rest of the run on whichever was faster: the same
-    // bits either way. Its team window (stages 0-31) always runs on the team.
+    // The force stage's team probe (World::contact_forces) ran a one-thread window (at least
+    // 2 stages) inside the 2-thread run, and the rest of the run on whichever was faster: the same
+    // bits either way. Its first team window (at least 2 stages) always runs on the team.
     EXPECT_EQ(a.force_stages_on_one_thread(), 0u);
-    EXPECT_GE(b.force_stages_on_one_thread(), 32u);
-    EXPECT_LE(b.force_stages_on_one_thread(), 600u - 32u);
+    EXPECT_GE(b.force_stages_on_one_thread(), 2u);
+    EXPECT_LE(b.force_stages_on_one_thread(), 600u - 2u);
 }
 
 TEST(Determinism, LargeModelUsesEveryParallelLoopAndStaysBitIdentical) {
