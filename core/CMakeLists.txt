@@ -9,6 +9,7 @@ add_library(demcal_core STATIC
   engine/neighbor_grid.cpp
   engine/world.cpp
   engine/pair_geometry.cpp
+  engine/block_forces.cpp
   engine/probes.cpp
   engine/snapshot.cpp
   engine/timestep_estimate.cpp
@@ -40,7 +41,7 @@ demcal_layer_includes(demcal_core core)
 target_link_libraries(demcal_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE demcal_warnings)
 # The vectorised contact geometry (engine/pair_geometry.cpp explains): errno and FP traps only,
 # the values are the same.
-set_source_files_properties(engine/pair_geometry.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+set_source_files_properties(engine/pair_geometry.cpp engine/block_forces.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 if(DEMCAL_SANITIZE)
   target_compile_options(demcal_core PRIVATE -O1)
 endif()

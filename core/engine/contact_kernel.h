@@ -5,8 +5,9 @@
 // same source, and therefore the same floating-point operations in the same order, serves
 //   - update_contact(ContactConfig, ContactState, ...), the plain-struct form the closed-form
 //     tests and the ball-wall contacts call, and
-//   - World's ball-ball loop, which keeps its contacts in a compact hot/cold layout
-//     (contact_store.h) and hands the kernel small local views of it.
+//   - World's ball-ball loop, which keeps its contacts as structure of arrays
+//     (contact_store.h) and hands the kernel small local views of one contact, for the contacts
+//     the vectorised pass (block_forces.h, the same operations written branch-free) leaves to it.
 // A type used as Cfg provides kn, ks, cn, cs, fric, dp_mode, lin_mode and the pb_* members of
 // ContactConfig; as St, the members of ContactState except `carried`. The kernel reads a bond
 // member only when the contact is bonded, so a view may leave them unset for an unbonded one.

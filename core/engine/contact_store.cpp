@@ -24,25 +24,23 @@ ModelConstants ModelConstants::of(const ContactModelDef& m) {
 }
 
 BondGeometry ContactStore::bond_geometry(std::size_t k, double ri, double rj) const {
-    if (hot[k].bond_state != BondState::bonded) return BondGeometry{};
+    if (bond[k] != BondState::bonded) return BondGeometry{};
     return demcal::bond_geometry(model.pb_rmul, model.pb_emod, model.pb_kratio, ri, rj);
 }
 
 ContactConfig ContactStore::config(std::size_t k, const std::vector<double>& radius) const {
-    const ContactHot& h = hot[k];
     ContactConfig c;
-    c.kn = h.kn;
-    c.ks = h.ks;
-    c.cn = h.cn;
-    c.cs = h.cs;
+    c.kn = kn[k];
+    c.ks = ks[k];
+    c.cn = cn[k];
+    c.cs = cs[k];
     c.fric = model.fric;
     c.dp_mode = model.dp_mode;
     c.lin_mode = model.lin_mode;
     // as mix_ball_ball and install_bond computed them
-    c.dt_kn = dashpot_inflated(h.kn, model.dp_nratio);
-    c.dt_ks = dashpot_inflated(h.ks, model.dp_sratio);
-    if (h.bond != no_bond) {
-        const BondRecord& b = bonds[h.bond];
+    c.dt_kn = dashpot_inflated(kn[k], model.dp_nratio);
+    c.dt_ks = dashpot_inflated(ks[k], model.dp_sratio);
+    if (bond[k] != BondState::none) {
         const BondGeometry g = bond_geometry(k, radius[key_first(key[k])], radius[key_second(key[k])]);
         c.pb_kn_area = g.kn_area;
         c.pb_ks_area = g.ks_area;
@@ -50,11 +48,11 @@ ContactConfig ContactStore::config(std::size_t k, const std::vector<double>& rad
         c.pb_radius = g.radius;
         c.pb_area = g.area;
         c.pb_inertia = g.inertia;
-        c.pb_ten = b.ten;
-        c.pb_coh = b.coh;
+        c.pb_ten = pb_ten[k];
+        c.pb_coh = pb_coh[k];
         c.pb_tan_fa = model.pb_tan_fa;
         c.pb_mcf = model.pb_mcf;
-        if (h.bond_state == BondState::bonded) {
+        if (bond[k] == BondState::bonded) {
             c.dt_kn += g.kn_area;
             c.dt_ks += g.ks_area;
         }
@@ -63,55 +61,54 @@ ContactConfig ContactStore::config(std::size_t k, const std::vector<double>& rad
 }
 
 ContactState ContactStore::state(std::size_t k) const {
-    const ContactHot& h = hot[k];
     ContactState s;
-    s.fn = h.fn;
-    s.fs = h.fs;
-    s.fdn = h.fdn;
-    s.fds = h.fds;
-    if (h.bond != no_bond) {
-        s.pb_fn = bonds[h.bond].fn;
-        s.pb_fs = bonds[h.bond].fs;
-        s.pb_m = bonds[h.bond].m;
-        s.e_break = bonds[h.bond].e_break;
-    }
-    s.e_dashpot = h.e_dashpot;
-    s.e_slip = h.e_slip;
-    s.bond = h.bond_state;
-    s.slipping = h.slipping;
-    s.touching = h.touching;
-    s.carried = h.carried;
-    s.carry_age = h.carry_age;
+    s.fn = fn[k];
+    s.fs = fs[k];
+    s.fdn = fdn[k];
+    s.fds = fds[k];
+    s.pb_fn = pb_fn[k];
+    s.pb_fs = pb_fs[k];
+    s.pb_m = pb_m[k];
+    s.e_break = e_break[k];
+    s.e_dashpot = e_dashpot[k];
+    s.e_slip = e_slip[k];
+    s.bond = bond[k];
+    s.slipping = slipping[k] != 0;
+    s.touching = touching[k] != 0;
+    s.carried = carried[k];
+    s.carry_age = carry_age[k];
     return s;
 }
 
 void ContactStore::set(std::size_t k, const ContactConfig& cfg, const ContactState& st) {
-    ContactHot& h = hot[k];
-    h.kn = cfg.kn;
-    h.ks = cfg.ks;
-    h.cn = cfg.cn;
-    h.cs = cfg.cs;
-    store_linear_state(h, st);
-    h.carried = st.carried;
-    h.carry_age = st.carry_age;
-    if (st.bond == BondState::none) {
-        h.bond = no_bond;
-        return;
-    }
-    if (h.bond == no_bond) {
-        h.bond = static_cast<std::uint32_t>(bonds.size());
-        bonds.emplace_back();
-    }
-    bonds[h.bond] = {cfg.pb_ten, cfg.pb_coh, st.pb_fn, st.pb_fs, st.pb_m, st.e_break};
+    kn[k] = cfg.kn;
+    ks[k] = cfg.ks;
+    cn[k] = cfg.cn;
+    cs[k] = cfg.cs;
+    fn[k] = st.fn;
+    fs[k] = st.fs;
+    fdn[k] = st.fdn;
+    fds[k] = st.fds;
+    e_dashpot[k] = st.e_dashpot;
+    e_slip[k] = st.e_slip;
+    carried[k] = st.carried;
+    carry_age[k] = st.carry_age;
+    slipping[k] = st.slipping ? 1 : 0;
+    touching[k] = st.touching ? 1 : 0;
+    bond[k] = st.bond;
+    // a contact that was never bonded has no bond fields (the exchange form's are zero then)
+    const bool has_bond = st.bond != BondState::none;
+    pb_ten[k] = has_bond ? cfg.pb_ten : 0.0;
+    pb_coh[k] = has_bond ? cfg.pb_coh : 0.0;
+    pb_fn[k] = has_bond ? st.pb_fn : 0.0;
+    pb_fs[k] = has_bond ? st.pb_fs : 0.0;
+    pb_m[k] = has_bond ? st.pb_m : 0.0;
+    e_break[k] = has_bond ? st.e_break : 0.0;
 }
 
 void ContactStore::init_entry(std::size_t k, std::uint64_t pair, const ContactConfig& cfg) {
+    set(k, cfg, ContactState{});
     key[k] = pair;
-    hot[k] = ContactHot{};
-    hot[k].kn = cfg.kn;
-    hot[k].ks = cfg.ks;
-    hot[k].cn = cfg.cn;
-    hot[k].cs = cfg.cs;
 }
 
 PairList ContactStore::to_pair_list(const std::vector<double>& radius) const {
@@ -128,49 +125,15 @@ PairList ContactStore::to_pair_list(const std::vector<double>& radius) const {
 
 void ContactStore::assign(const PairList& list) {
     clear();
-    key = list.key;
     resize(list.size());
-    std::size_t n_bonds = 0;
-    for (const ContactState& st : list.state) n_bonds += st.bond != BondState::none ? 1 : 0;
-    bonds.reserve(n_bonds);
+    key = list.key;
     for (std::size_t k = 0; k < list.size(); ++k) set(k, list.config[k], list.state[k]);
 }
 
-void ContactStore::repack_bonds() {
-    bool in_order = true;
-    std::uint32_t next = 0;
-    for (const ContactHot& h : hot) {
-        if (h.bond == no_bond) continue;
-        if (h.bond < next) {
-            in_order = false;
-            break;
-        }
-        next = h.bond + 1;
-    }
-    std::uint32_t w = 0;
-    if (in_order) {
-        // the write index never passes the read index
-        for (ContactHot& h : hot) {
-            if (h.bond == no_bond) continue;
-            if (h.bond != w) bonds[w] = bonds[h.bond];
-            h.bond = w++;
-        }
-        bonds.resize(w);
-        return;
-    }
-    std::vector<BondRecord> packed;
-    packed.reserve(bonds.size());
-    for (ContactHot& h : hot) {
-        if (h.bond == no_bond) continue;
-        packed.push_back(bonds[h.bond]);
-        h.bond = w++;
-    }
-    bonds.swap(packed);
-}
-
 std::size_t ContactStore::memory_bytes() const {
-    return key.capacity() * sizeof(key[0]) + hot.capacity() * sizeof(ContactHot) +
-           bonds.capacity() * sizeof(BondRecord);
+    std::size_t n = 0;
+    for_each_array([&](const auto& v) { n += v.capacity() * sizeof(v[0]); });
+    return n;
 }
 
 }  // namespace demcal

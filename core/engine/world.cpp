@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/engine/block_forces.h"
 #include "core/engine/contact_kernel.h"
 #include "core/engine/min_image.h"
 #include "core/engine/pair_geometry.h"
@@ -35,7 +36,7 @@ int omp_team() {
 }
 
 // The kernel's views of a ball-ball contact (contact_kernel.h): locals the loop fills from the
-// compact records (contact_store.h) and writes back; the bond members only for a bonded one.
+// store's arrays (contact_store.h) and writes back; the bond members only for a bonded one.
 struct HotConfig {
     double kn, ks, cn, cs, fric;
     std::uint8_t dp_mode, lin_mode;
@@ -240,7 +241,7 @@ double normal_deviate(std::mt19937_64& rng) {
 }
 
 // Installs a parallel bond on contact c with its strengths drawn from bd (normal deviates from
-// rng, clipped at 0). The caller calls repack_bonds() once after a batch.
+// rng, clipped at 0).
 void bond_contact(ContactStore& contacts, std::size_t c, const BondDef& bd, const std::vector<double>& radius,
                   std::mt19937_64& rng) {
     const double ten = std::max(0.0, bd.pb_ten + bd.pb_ten_sd * normal_deviate(rng));
@@ -263,7 +264,6 @@ void World::rebuild() {
         const std::uint32_t i = key_first(key), j = key_second(key);
         return mix_ball_ball(settings_.model, b.radius[i], b.radius[j], inertial_mass(i), inertial_mass(j));
     });
-    contacts_.repack_bonds();  // drops the records of retired contacts (broken bonds)
 
     // Ball-wall candidates (few walls: a direct loop), merged the same way.
     candidates_.clear();
@@ -375,18 +375,11 @@ std::size_t World::install_bonds(double gap_max, std::uint64_t seed) {
         const double gap = separation(i, j).norm() - bodies_.radius[i] - bodies_.radius[j];
         return gap <= gap_max && !contacts_.bonded(c);
     };
-    // The new bond records, counted first: growing the array by doubling would hold up to
-    // twice the bonds' memory at the peak (1 M disks: ~0.1 GB).
-    std::size_t new_records = 0;
-    for (std::size_t c = 0; c < contacts_.size(); ++c)
-        if (contacts_.hot[c].bond == no_bond && qualifies(c)) ++new_records;
-    contacts_.bonds.reserve(contacts_.bonds.size() + new_records);
     for (std::size_t c = 0; c < contacts_.size(); ++c) {
         if (!qualifies(c)) continue;
         bond_contact(contacts_, c, bd, bodies_.radius, rng);
         ++installed;
     }
-    contacts_.repack_bonds();
     compute_timestep();
     return installed;
 }
@@ -399,15 +392,13 @@ bool World::install_bond(std::uint32_t i, std::uint32_t j, std::uint64_t seed) {
     auto it = std::lower_bound(contacts_.key.begin(), contacts_.key.end(), key);
     const auto c = static_cast<std::size_t>(it - contacts_.key.begin());
     if (it == contacts_.key.end() || *it != key) {
-        contacts_.key.insert(it, key);
-        contacts_.hot.insert(contacts_.hot.begin() + static_cast<long>(c), ContactHot{});
+        contacts_.insert_entry(c);
         contacts_.init_entry(c, key, mix_ball_ball(settings_.model, bodies_.radius[i], bodies_.radius[j],
                                                    inertial_mass(i), inertial_mass(j)));
     }
     std::mt19937_64 rng(seed ^ key);
     const BondDef& bd = settings_.model.bond;
     bond_contact(contacts_, c, bd, bodies_.radius, rng);
-    contacts_.repack_bonds();
     owner_split_.clear();  // the contact list changed
     compute_timestep();
     return true;
@@ -429,7 +420,6 @@ void World::set_model(const ContactModelDef& model) {
         }
         contacts_.set(c, cfg, st);
     }
-    contacts_.repack_bonds();
     compute_timestep();
 }
 
@@ -520,36 +510,46 @@ void World::detect() {
 
 namespace {
 
-// The kernel on contact h (and its bond record, if bonded) with geometry g: loads the kernel's
-// views, runs it, writes the state back. Returns the resultant. The bond's geometry is derived
-// in slot k of the block (contact_store.h).
-inline ContactResultant advance_contact(ContactHot& h, BondRecord* bonds, const ModelConstants& model,
-                                        const GeometryBlock& geo, std::size_t k, const ContactKinematics& kin) {
-    HotConfig cfg{h.kn, h.ks, h.cn, h.cs, model.fric, model.dp_mode, model.lin_mode};
-    HotState st{h.fn, h.fs, h.fdn, h.fds, h.e_dashpot, h.e_slip, h.bond_state, h.slipping, h.touching};
-    BondRecord* bond = h.bond_state == BondState::bonded ? &bonds[h.bond] : nullptr;
-    if (bond) {
+// The kernel on contact c of store s with the geometry in slot k of the block: loads the
+// kernel's views, runs it, writes the state back. Returns the resultant. The bond's geometry is
+// derived in the block (contact_store.h).
+inline ContactResultant advance_contact(ContactStore& s, std::size_t c, const GeometryBlock& geo, std::size_t k,
+                                        const ContactKinematics& kin) {
+    const ModelConstants& model = s.model;
+    HotConfig cfg{s.kn[c], s.ks[c], s.cn[c], s.cs[c], model.fric, model.dp_mode, model.lin_mode};
+    HotState st{s.fn[c], s.fs[c], s.fdn[c], s.fds[c], s.e_dashpot[c], s.e_slip[c], s.bond[c],
+                s.slipping[c] != 0, s.touching[c] != 0};
+    const bool bonded = s.bond[c] == BondState::bonded;
+    if (bonded) {
         cfg.pb_kn_area = geo.pb_kn_area[k];
         cfg.pb_ks_area = geo.pb_ks_area[k];
         cfg.pb_kn_inertia = geo.pb_kn_inertia[k];
         cfg.pb_radius = geo.pb_radius[k];
         cfg.pb_area = 2.0 * geo.pb_radius[k];  // exact, as bond_geometry's
         cfg.pb_inertia = geo.pb_inertia[k];
-        cfg.pb_ten = bond->ten;
-        cfg.pb_coh = bond->coh;
+        cfg.pb_ten = s.pb_ten[c];
+        cfg.pb_coh = s.pb_coh[c];
         cfg.pb_tan_fa = model.pb_tan_fa;
         cfg.pb_mcf = model.pb_mcf;
-        st.pb_fn = bond->fn;
-        st.pb_fs = bond->fs;
-        st.pb_m = bond->m;
+        st.pb_fn = s.pb_fn[c];
+        st.pb_fs = s.pb_fs[c];
+        st.pb_m = s.pb_m[c];
     }
     const ContactResultant r = kernel::update_contact(cfg, st, kin);
-    store_linear_state(h, st);
-    if (bond) {
-        bond->fn = st.pb_fn;
-        bond->fs = st.pb_fs;
-        bond->m = st.pb_m;
-        if (r.broke) bond->e_break += st.e_break;  // st.e_break started at 0: exact
+    s.fn[c] = st.fn;
+    s.fs[c] = st.fs;
+    s.fdn[c] = st.fdn;
+    s.fds[c] = st.fds;
+    s.e_dashpot[c] = st.e_dashpot;
+    s.e_slip[c] = st.e_slip;
+    s.bond[c] = st.bond;
+    s.slipping[c] = st.slipping ? 1 : 0;
+    s.touching[c] = st.touching ? 1 : 0;
+    if (bonded) {
+        s.pb_fn[c] = st.pb_fn;
+        s.pb_fs[c] = st.pb_fs;
+        s.pb_m[c] = st.pb_m;
+        if (r.broke) s.e_break[c] += st.e_break;  // st.e_break started at 0: exact
     }
     return r;
 }
@@ -561,10 +561,12 @@ constexpr std::size_t force_block = GeometryBlock::capacity;
 }  // namespace
 
 void World::contact_forces(int threads) {
-    // Two passes per block of contacts. The geometry (two square roots, three divisions, the
+    // Passes per block of contacts. The geometry (two square roots, three divisions, the
     // contact point's velocities) runs vectorised over the block (pair_geometry.h), then the
-    // force law contact by contact; the arithmetic of each contact is the one of a single scalar
-    // pass, in the same order, so the result is bit-identical.
+    // force law of the contacts in steady state, vectorised too (block_forces.h), then contact by
+    // contact the sums and the scalar kernel for the rest (switching, breaking); the arithmetic
+    // of each contact is the one of a single scalar pass, in the same order, so the result is
+    // bit-identical.
     //
     // Sums per body (design note). Each contact adds its force to its two bodies as soon as it
     // is computed, contact by contact: so a body's sum is the fold of its contacts' terms in
@@ -692,11 +694,11 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
     Bodies& sums = bodies_;
     const double dt = dt_;
     const std::size_t nc = contacts_.size();
-    const std::uint64_t* keys = contacts_.key.data();
-    ContactHot* hots = contacts_.hot.data();
-    BondRecord* bonds = contacts_.bonds.data();
-    const ModelConstants model = contacts_.model;
+    ContactStore& store = contacts_;
+    const std::uint64_t* keys = store.key.data();
+    const ModelConstants model = store.model;
     const BondStiffness bond_stiffness{model.pb_rmul, model.pb_emod, model.pb_kratio};
+    const BlockModel block_model{model.fric, model.pb_tan_fa, model.pb_mcf, model.dp_mode, model.lin_mode};
     const bool periodic = settings_.periodic_x.has_value();
     const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
     ForceScratch& mine = scratch_[me];
@@ -711,26 +713,34 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
         }
     };
     GeometryBlock geo;
+    ForceBlock law;
     for (std::size_t blk = blk0; blk < blk1; ++blk) {
         const std::size_t c0 = blk * force_block, c1 = std::min(nc, c0 + force_block);
         gather_block(b, keys, c0, c1 - c0, periodic, period, geo);
         block_geometry(geo, c1 - c0, dt, at_rest_, bond_stiffness);
+        block_forces(geo, ContactArrays::of(store, c0), law, c1 - c0, dt, block_model);
         for (std::size_t c = c0; c < c1; ++c) {
             const std::size_t k = c - c0;
-            ContactHot& h = hots[c];
-            if (geo.gap[k] > 0.0 && h.bond_state != BondState::bonded && !h.touching) {
-                h.fn = h.fs = h.fdn = h.fds = 0.0;
-                h.slipping = false;
+            if (law.pass[k] == ForceBlock::open) continue;
+            if (law.pass[k] == ForceBlock::steady) {
+                add(key_first(keys[c]), -law.fx[k], -law.fy[k], law.ti[k]);
+                add(key_second(keys[c]), law.fx[k], law.fy[k], law.tj[k]);
                 continue;
             }
-            const bool was_touching = h.touching;
-            const double fn_old = h.fn;
+            // the rest (ForceBlock::scalar), contact by contact
+            if (geo.gap[k] > 0.0 && store.bond[c] != BondState::bonded && store.touching[c] == 0) {
+                store.fn[c] = store.fs[c] = store.fdn[c] = store.fds[c] = 0.0;
+                store.slipping[c] = 0;
+                continue;
+            }
+            const bool was_touching = store.touching[c] != 0;
+            const double fn_old = store.fn[c];
             const ContactKinematics kin{geo.gap[k], geo.d_dn[k], geo.d_ds[k], geo.d_theta[k], dt};
-            const ContactResultant r = advance_contact(h, bonds, model, geo, k, kin);
-            const bool switched = h.touching != was_touching;
+            const ContactResultant r = advance_contact(store, c, geo, k, kin);
+            const bool switched = (store.touching[c] != 0) != was_touching;
             const Vec2 n{geo.nx[k], geo.ny[k]};
-            if ((switched || h.carried != 0.0f) && !at_rest_ && h.kn > 0.0)
-                record_switch(c, h, switched, fn_old, n, kin.d_dn, mine.switched);
+            if ((switched || store.carried[c] != 0.0f) && !at_rest_ && store.kn[c] > 0.0)
+                record_switch(c, switched, fn_old, n, kin.d_dn, mine.switched);
             const Vec2 tangent = n.perp();
             const Vec2 r1{geo.r1x[k], geo.r1y[k]};
             const Vec2 r2 = r1 - Vec2{geo.dx[k], geo.dy[k]};  // x_c - x_j
@@ -824,16 +834,17 @@ void World::build_force_owners(const std::vector<std::size_t>& split) {
     owner_split_ = split;
 }
 
-void World::record_switch(std::size_t c, ContactHot& h, bool switched, double fn_old, Vec2 n, double d_dn,
-                          std::vector<Switched>& out) const {
+void World::record_switch(std::size_t c, bool switched, double fn_old, Vec2 n, double d_dn,
+                          std::vector<Switched>& out) {
     // The linear spring switched within this step: record its energy defect (stored change minus
     // work, which the trapezoid leaves when the stiffness jumps inside the step), plus any defect
     // carried from an earlier step, for switch_corrections(). Called from the parallel force loop.
     const Bodies& b = bodies_;
-    double defect = h.carried;
-    h.carried = 0.0f;
-    if (switched) h.carry_age = 0;
-    if (switched) defect += 0.5 * (h.fn * h.fn - fn_old * fn_old) / h.kn - 0.5 * (fn_old + h.fn) * d_dn;
+    ContactStore& s = contacts_;
+    double defect = s.carried[c];
+    s.carried[c] = 0.0f;
+    if (switched) s.carry_age[c] = 0;
+    if (switched) defect += 0.5 * (s.fn[c] * s.fn[c] - fn_old * fn_old) / s.kn[c] - 0.5 * (fn_old + s.fn[c]) * d_dn;
     const std::uint32_t i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
     const double d_central = -dt_ * ((b.vx[j] - b.vx[i]) * n.x + (b.vy[j] - b.vy[i]) * n.y);
     // What switch_corrections' sweeps need that the positions fix: computed here, in the parallel
@@ -913,13 +924,14 @@ void World::switch_corrections() {
         // every step cost a third of a settled specimen's run (half of its contacts were in this
         // list for good) and cancelled almost nothing. It is given up and stays in the ledger's
         // balance as numerical error, as it did while it was carried.
-        ContactHot& h = contacts_.hot[sw.contact];
-        if (left != 0.0 && ++h.carry_age >= max_carry_steps) {
+        std::uint8_t& age = contacts_.carry_age[sw.contact];
+        float& carried = contacts_.carried[sw.contact];
+        if (left != 0.0 && ++age >= max_carry_steps) {
             e_given_up_ += left;
             ++n_given_up_;
-            h.carried = 0.0f;
+            carried = 0.0f;
         } else {
-            h.carried = static_cast<float>(left);
+            carried = static_cast<float>(left);
         }
     }
 }
@@ -1160,10 +1172,10 @@ std::size_t World::memory_bytes() const {
 
 BondCounts World::bond_counts() const {
     BondCounts n;
-    for (const auto& h : contacts_.hot) {
-        if (h.bond_state == BondState::bonded) ++n.intact;
-        else if (h.bond_state == BondState::broken_tension) ++n.broken_tension;
-        else if (h.bond_state == BondState::broken_shear) ++n.broken_shear;
+    for (const BondState b : contacts_.bond) {
+        if (b == BondState::bonded) ++n.intact;
+        else if (b == BondState::broken_tension) ++n.broken_tension;
+        else if (b == BondState::broken_shear) ++n.broken_shear;
     }
     return n;
 }

@@ -217,8 +217,8 @@ private:
     void team_probe_record(bool one_thread, double wall_s);
     void build_force_owners(const std::vector<std::size_t>& split);
     struct Switched;
-    void record_switch(std::size_t c, ContactHot& h, bool switched, double fn_old, Vec2 n, double d_dn,
-                       std::vector<Switched>& out) const;  // ditto
+    void record_switch(std::size_t c, bool switched, double fn_old, Vec2 n, double d_dn,
+                       std::vector<Switched>& out);  // ditto: writes only contact c's carried defect
     void boundary_forces();
     void switch_corrections();
     void constraint_work();

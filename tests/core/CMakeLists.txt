@@ -14,6 +14,7 @@ demcal_add_test(test_core_engine SOURCES
   test_local_damping.cpp
   test_min_image.cpp
   test_pair_geometry.cpp
+  test_block_forces.cpp
   LIBS demcal_core)
 demcal_add_test(test_core_analysis SOURCES
   test_paper_formulas.cpp
