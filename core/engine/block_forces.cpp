@@ -8,7 +8,7 @@ namespace demcal {
 // both sides of each select (a discarded lane may divide by zero), and the values are those of
 // the scalar kernel.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
 void block_forces(const GeometryBlock& g, const ContactArrays& a, ForceBlock& f, std::size_t n, double dt,
                   const BlockModel& model) {

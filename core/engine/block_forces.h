@@ -16,8 +16,9 @@
 //   steady  the pass updated its state and computed its force and torques (fx .. tj);
 //   scalar  its linear part closes or opens in this step, its bond breaks, or it carries a
 //           switching defect: the pass left its state as it was, for the scalar kernel.
-// Compiled for AVX2 and for the baseline ISA, chosen at run time, without FMA (as
-// block_geometry). Rejected: staging the state in block arrays (a copy of every field in and out,
+// Compiled for x86-64-v4, AVX2 and the baseline ISA, chosen at run time, without FMA (as
+// block_geometry; the x86-64-v4 build: 56.2 -> 51.1 ns per particle-step at 10 k, best of 3
+// interleaved runs: fewer spills of this loop's two dozen streams). Rejected: staging the state in block arrays (a copy of every field in and out,
 // one at a time: measured slower than the scalar kernel); running the switching and breaking
 // slots in the vector pass too (a few per step, and most of the kernel's branches).
 

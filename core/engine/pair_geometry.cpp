@@ -7,9 +7,10 @@ namespace demcal {
 // Compiled with -fno-math-errno -fno-trapping-math (core/CMakeLists.txt, this file only): the
 // square roots are then the instruction, not a call that may set errno, and the divisions may be
 // done in every lane before the select. Both flags concern errno and FP exception traps, not
-// values: the bits are those of the scalar code (tests/core/test_pair_geometry.cpp).
+// values: the bits are those of the scalar code (tests/core/test_pair_geometry.cpp). And with
+// -ffp-contract=off: the x86-64-v4 build has FMA, which would round a * b + c once.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("avx2", "default")))
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
 void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest, const BondStiffness& bond) {
     // Every line is the scalar formula it replaced, operand for operand (same rounding).

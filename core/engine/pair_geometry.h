@@ -9,12 +9,16 @@
 // at once give the same bits. Hence two steps per block:
 //   gather_block    scalar: reads the two bodies of each contact (indexed loads, the periodic
 //                   minimum image with its branches) into the block's contiguous arrays;
-//   block_geometry  branch-free arithmetic over those arrays, built for AVX2 and for the baseline
-//                   ISA, chosen at run time (target_clones); no FMA in either (fma is not part of
-//                   the avx2 target), so both give the bits of the former scalar code.
-// Rejected: AVX-512 (Zen 4 splits 512-bit division into two halves: no gain over AVX2 here) and
-// hand-written intrinsics (the loop is short enough for the vectoriser, and one source serves
-// both ISAs).
+//   block_geometry  branch-free arithmetic over those arrays, built for x86-64-v4 (AVX-512), for
+//                   AVX2 and for the baseline ISA, chosen at run time (target_clones), all three
+//                   with -ffp-contract=off (no FMA: x86-64-v4 has it), so that all give the bits
+//                   of the former scalar code.
+// The AVX-512 build was rejected at first (Zen 4 splits a 512-bit division into two halves, and
+// the scalar force law dominated); with the force law vectorised as well (block_forces.h) it
+// pays: its 32 registers hold a block's values without spills (bench_engine scene (a), 10 k
+// disks, best CPU ns per particle-step of 3 interleaved runs, 2026-12-21: 54.0 -> 50.0).
+// Rejected: hand-written intrinsics (the loop is short enough for the vectoriser, and one source
+// serves every ISA).
 
 #include <cstddef>
 #include <cstdint>
