@@ -9,50 +9,81 @@ namespace demcal {
 // done in every lane before the select. Both flags concern errno and FP exception traps, not
 // values: the bits are those of the scalar code (tests/core/test_pair_geometry.cpp). And with
 // -ffp-contract=off: the x86-64-v4 build has FMA, which would round a * b + c once.
+namespace {
+
+// One slot's outputs from its inputs: every line is the scalar formula it replaced, operand for
+// operand (same rounding). Inlined into each loop below, in each of their builds.
+[[gnu::always_inline]] inline void geometry_lane(GeometryBlock& g, std::size_t k, double dx, double dy, double ri,
+                                                 double rj, double vxi, double vyi, double vxj, double vyj,
+                                                 double wi, double wj, double dt, const BondStiffness& bond) {
+    const double dist = std::sqrt(dx * dx + dy * dy);
+    const double gap = dist - ri - rj;
+    // Coincident centres (dist = 0) take n = (1, 0): a select of the quotients, which are
+    // computed in every lane (allowed by -fno-trapping-math; a 0/0 lane is discarded).
+    const double qx = dx / dist, qy = dy / dist;
+    const double nx = dist > 0.0 ? qx : 1.0;
+    const double ny = dist > 0.0 ? qy : 0.0;
+    const double tx = -ny, ty = nx;
+    const double s = ri + 0.5 * gap;
+    const double r1x = nx * s, r1y = ny * s;    // x_c - x_i
+    const double r2x = r1x - dx, r2y = r1y - dy;  // x_c - x_j
+    const double v1x = vxi - wi * r1y, v1y = vyi + wi * r1x;
+    const double v2x = vxj - wj * r2y, v2y = vyj + wj * r2x;
+    const double vrx = v2x - v1x, vry = v2y - v1y;
+    // Exact change of the centre distance over the step: the centres moved by dt v, so
+    // |d_old|^2 = |d|^2 - 2 dt d.dv + dt^2 |dv|^2; written without cancellation.
+    const double ddx = dt * (vxj - vxi), ddy = dt * (vyj - vyi);
+    const double ox = dx - ddx, oy = dy - ddy;
+    const double dist_old = std::sqrt(ox * ox + oy * oy);
+    const double d_dn = (ddx * ddx + ddy * ddy - 2.0 * (dx * ddx + dy * ddy)) / (dist_old + dist);
+    const double d_ds = (vrx * tx + vry * ty) * dt;
+    const double d_theta = (wj - wi) * dt;
+    g.gap[k] = gap;
+    g.nx[k] = nx;
+    g.ny[k] = ny;
+    g.r1x[k] = r1x;
+    g.r1y[k] = r1y;
+    g.d_dn[k] = d_dn;
+    g.d_ds[k] = d_ds;
+    g.d_theta[k] = d_theta;
+    const BondGeometry pb = bond_geometry(bond.pb_rmul, bond.pb_emod, bond.pb_kratio, ri, rj);
+    g.pb_radius[k] = pb.radius;
+    g.pb_inertia[k] = pb.inertia;
+    g.pb_kn_area[k] = pb.kn_area;
+    g.pb_ks_area[k] = pb.ks_area;
+    g.pb_kn_inertia[k] = pb.kn_inertia;
+}
+
+}  // namespace
+
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
 void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest, const BondStiffness& bond) {
-    // Every line is the scalar formula it replaced, operand for operand (same rounding).
+#pragma omp simd
+    for (std::size_t k = 0; k < n; ++k)
+        geometry_lane(g, k, g.dx[k], g.dy[k], g.ri[k], g.rj[k], g.vxi[k], g.vyi[k], g.vxj[k], g.vyj[k], g.wi[k],
+                      g.wj[k], dt, bond);
+    if (at_rest) {
+        for (std::size_t k = 0; k < n; ++k) g.d_dn[k] = g.d_ds[k] = g.d_theta[k] = 0.0;
+    }
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#endif
+void gather_block_geometry(const Bodies& b, const std::uint64_t* keys, std::size_t c0, std::size_t n, double dt,
+                           bool at_rest, const BondStiffness& bond, GeometryBlock& g) {
+    const double *x = b.x.data(), *y = b.y.data(), *r = b.radius.data();
+    const double *vx = b.vx.data(), *vy = b.vy.data(), *w = b.omega.data();
+    const std::uint64_t* key = keys + c0;
 #pragma omp simd
     for (std::size_t k = 0; k < n; ++k) {
-        const double dx = g.dx[k], dy = g.dy[k];
-        const double dist = std::sqrt(dx * dx + dy * dy);
-        const double gap = dist - g.ri[k] - g.rj[k];
-        // Coincident centres (dist = 0) take n = (1, 0): a select of the quotients, which are
-        // computed in every lane (allowed by -fno-trapping-math; a 0/0 lane is discarded).
-        const double qx = dx / dist, qy = dy / dist;
-        const double nx = dist > 0.0 ? qx : 1.0;
-        const double ny = dist > 0.0 ? qy : 0.0;
-        const double tx = -ny, ty = nx;
-        const double s = g.ri[k] + 0.5 * gap;
-        const double r1x = nx * s, r1y = ny * s;    // x_c - x_i
-        const double r2x = r1x - dx, r2y = r1y - dy;  // x_c - x_j
-        const double v1x = g.vxi[k] - g.wi[k] * r1y, v1y = g.vyi[k] + g.wi[k] * r1x;
-        const double v2x = g.vxj[k] - g.wj[k] * r2y, v2y = g.vyj[k] + g.wj[k] * r2x;
-        const double vrx = v2x - v1x, vry = v2y - v1y;
-        // Exact change of the centre distance over the step: the centres moved by dt v, so
-        // |d_old|^2 = |d|^2 - 2 dt d.dv + dt^2 |dv|^2; written without cancellation.
-        const double ddx = dt * (g.vxj[k] - g.vxi[k]), ddy = dt * (g.vyj[k] - g.vyi[k]);
-        const double ox = dx - ddx, oy = dy - ddy;
-        const double dist_old = std::sqrt(ox * ox + oy * oy);
-        const double d_dn = (ddx * ddx + ddy * ddy - 2.0 * (dx * ddx + dy * ddy)) / (dist_old + dist);
-        const double d_ds = (vrx * tx + vry * ty) * dt;
-        const double d_theta = (g.wj[k] - g.wi[k]) * dt;
-        g.gap[k] = gap;
-        g.nx[k] = nx;
-        g.ny[k] = ny;
-        g.r1x[k] = r1x;
-        g.r1y[k] = r1y;
-        g.d_dn[k] = d_dn;
-        g.d_ds[k] = d_ds;
-        g.d_theta[k] = d_theta;
-        const BondGeometry pb = bond_geometry(bond.pb_rmul, bond.pb_emod, bond.pb_kratio, g.ri[k], g.rj[k]);
-        g.pb_radius[k] = pb.radius;
-        g.pb_inertia[k] = pb.inertia;
-        g.pb_kn_area[k] = pb.kn_area;
-        g.pb_ks_area[k] = pb.ks_area;
-        g.pb_kn_inertia[k] = pb.kn_inertia;
+        const std::uint64_t i = key[k] >> 32, j = key[k] & 0xffffffffu;  // key_first, key_second
+        const double dx = x[j] - x[i], dy = y[j] - y[i];
+        g.dx[k] = dx;
+        g.dy[k] = dy;
+        geometry_lane(g, k, dx, dy, r[i], r[j], vx[i], vy[i], vx[j], vy[j], w[i], w[j], dt, bond);
     }
     if (at_rest) {
         for (std::size_t k = 0; k < n; ++k) g.d_dn[k] = g.d_ds[k] = g.d_theta[k] = 0.0;

@@ -85,4 +85,10 @@ inline void gather_block(const Bodies& b, const std::uint64_t* keys, std::size_t
 // products cost, in vector lanes, a fraction of the scalar ones.
 void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest, const BondStiffness& bond);
 
+// gather_block without the periodic image, then block_geometry, in one vectorised loop (the
+// bodies read by index: no copy of them through the block's input arrays). Slots 0 .. n get the
+// same bits as the two calls; dx, dy are filled, the other inputs are not.
+void gather_block_geometry(const Bodies& b, const std::uint64_t* keys, std::size_t c0, std::size_t n, double dt,
+                           bool at_rest, const BondStiffness& bond, GeometryBlock& g);
+
 }  // namespace demcal

@@ -716,8 +716,12 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
     ForceBlock law;
     for (std::size_t blk = blk0; blk < blk1; ++blk) {
         const std::size_t c0 = blk * force_block, c1 = std::min(nc, c0 + force_block);
-        gather_block(b, keys, c0, c1 - c0, periodic, period, geo);
-        block_geometry(geo, c1 - c0, dt, at_rest_, bond_stiffness);
+        if (periodic) {
+            gather_block(b, keys, c0, c1 - c0, periodic, period, geo);
+            block_geometry(geo, c1 - c0, dt, at_rest_, bond_stiffness);
+        } else {
+            gather_block_geometry(b, keys, c0, c1 - c0, dt, at_rest_, bond_stiffness, geo);
+        }
         block_forces(geo, ContactArrays::of(store, c0), law, c1 - c0, dt, block_model);
         for (std::size_t c = c0; c < c1; ++c) {
             const std::size_t k = c - c0;

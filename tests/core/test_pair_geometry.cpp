@@ -1,10 +1,13 @@
 // block_geometry (core/engine/pair_geometry.h, vectorised) against the scalar formula of one
-// contact it replaced, bit for bit: on this machine the AVX2 build of the loop runs.
+// contact it replaced, bit for bit: on this machine the AVX-512 build of the loop runs; and the
+// fused gather + geometry of a non-periodic world against the two steps.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
+#include <algorithm>
 #include <random>
+#include <vector>
 
 #include "core/engine/pair_geometry.h"
 #include "core/engine/vec2.h"
@@ -123,4 +126,42 @@ TEST(PairGeometry, CoincidentCentresTakeTheXAxisAndRestIsStill) {
     expect_block_matches(g, 40, 1e-7, true);
     EXPECT_EQ(g.d_dn[0], 0.0);
     EXPECT_EQ(g.d_theta[39], 0.0);
+}
+
+TEST(PairGeometry, FusedGatherEqualsGatherThenGeometryBitForBit) {
+    // random disks and random pairs of them (not periodic: the fused loop has no minimum image)
+    std::mt19937_64 rng(8);
+    std::uniform_real_distribution<double> pos(-3e-3, 3e-3), rad(0.5e-3, 1.5e-3), vel(-2.0, 2.0), spin(-500.0, 500.0);
+    Bodies b;
+    for (int k = 0; k < 300; ++k) {
+        b.add(pos(rng), pos(rng), rad(rng), 2650.0);
+        b.vx.back() = vel(rng), b.vy.back() = vel(rng), b.omega.back() = spin(rng);
+    }
+    std::uniform_int_distribution<std::uint32_t> body(0, 299);
+    std::vector<std::uint64_t> keys;
+    for (int k = 0; k < 1000; ++k) {
+        std::uint32_t i = body(rng), j = body(rng);
+        if (i == j) continue;
+        if (i > j) std::swap(i, j);
+        keys.push_back(pair_key(i, j));
+    }
+    for (const bool at_rest : {false, true}) {
+        for (std::size_t c0 = 0; c0 + 1 < keys.size(); c0 += GeometryBlock::capacity) {
+            const std::size_t n = std::min(GeometryBlock::capacity, keys.size() - c0);
+            GeometryBlock two, fused;
+            gather_block(b, keys.data(), c0, n, false, 0.0, two);
+            block_geometry(two, n, 1e-7, at_rest, bond);
+            gather_block_geometry(b, keys.data(), c0, n, 1e-7, at_rest, bond, fused);
+            for (std::size_t k = 0; k < n; ++k) {
+                for (auto [p, q] : {std::pair{two.dx[k], fused.dx[k]}, {two.dy[k], fused.dy[k]}, {two.gap[k], fused.gap[k]},
+                                    {two.nx[k], fused.nx[k]}, {two.ny[k], fused.ny[k]}, {two.r1x[k], fused.r1x[k]},
+                                    {two.r1y[k], fused.r1y[k]}, {two.d_dn[k], fused.d_dn[k]}, {two.d_ds[k], fused.d_ds[k]},
+                                    {two.d_theta[k], fused.d_theta[k]}, {two.pb_radius[k], fused.pb_radius[k]},
+                                    {two.pb_inertia[k], fused.pb_inertia[k]}, {two.pb_kn_area[k], fused.pb_kn_area[k]},
+                                    {two.pb_ks_area[k], fused.pb_ks_area[k]},
+                                    {two.pb_kn_inertia[k], fused.pb_kn_inertia[k]}})
+                    ASSERT_TRUE(same_bits(p, q)) << c0 + k;
+            }
+        }
+    }
 }
