@@ -30,6 +30,17 @@ void block_forces(const GeometryBlock& g, const ContactArrays& a, ForceBlock& f,
         f.clean[k] = c.carried[k] == 0.0f ? 1.0 : 0.0;
         f.slipping[k] = c.in.slipping[k] != 0 ? 1.0 : 0.0;
     }
+    // A block mostly of open slots (unbonded candidates out of contact: 80 % of the neighbour
+    // list of bench_engine's relaxing packing (c)) is cheaper on the scalar path, which skips
+    // them with one test each, than in this pass, which computes every slot (scene (c), 10 k
+    // disks, 1 thread: 52.6 ns per particle-step without this test, 42-43 with it at shares
+    // 0.3-0.9 of open slots; the last engine without the pass: 40.7).
+    std::size_t open_slots = 0;
+    for (std::size_t k = 0; k < n; ++k) open_slots += (g.gap[k] > 0.0) & (f.bonded[k] == 0.0) & (f.was[k] == 0.0);
+    if (2 * open_slots > n) {
+        for (std::size_t k = 0; k < n; ++k) f.pass[k] = ForceBlock::scalar;
+        return;
+    }
 #pragma omp simd
     for (std::size_t k = 0; k < n; ++k) {
         const double gap = g.gap[k], d_dn = g.d_dn[k], d_ds = g.d_ds[k], d_theta = g.d_theta[k];

@@ -15,7 +15,8 @@
 //   open    unbonded, open and staying open: its linear forces are zeroed, it adds no force;
 //   steady  the pass updated its state and computed its force and torques (fx .. tj);
 //   scalar  its linear part closes or opens in this step, its bond breaks, or it carries a
-//           switching defect: the pass left its state as it was, for the scalar kernel.
+//           switching defect: the pass left its state as it was, for the scalar kernel; and
+//           every slot of a block more than half of whose slots are open (block_forces.cpp).
 // Compiled for x86-64-v4, AVX2 and the baseline ISA, chosen at run time, without FMA (as
 // block_geometry; the x86-64-v4 build: 56.2 -> 51.1 ns per particle-step at 10 k, best of 3
 // interleaved runs: fewer spills of this loop's two dozen streams). Rejected: staging the state in block arrays (a copy of every field in and out,

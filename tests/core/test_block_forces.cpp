@@ -3,7 +3,8 @@
 // closed and open, closing and opening, slipping, bonded (holding and breaking), broken, with a
 // carried switching defect, in every lin_mode and dp_mode. A steady slot must hold the kernel's
 // state and force; a scalar slot must be exactly one the kernel switches, breaks or that carries
-// a defect, and keep its state untouched; an open slot is World::force_blocks' skip.
+// a defect, and keep its state untouched; an open slot is World::force_blocks' skip; a block
+// more than half of whose slots are open is left to the scalar path whole.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -112,16 +113,30 @@ ContactState state_of(const ContactStore& s, std::size_t k) {
 }
 
 struct Tally {
-    std::size_t steady = 0, scalar = 0, open = 0, slipping = 0, broke = 0, switched = 0;
+    std::size_t steady = 0, scalar = 0, open = 0, slipping = 0, broke = 0, switched = 0, mostly_open = 0;
 };
+
+bool open_slot(const Case& c, std::size_t k) {
+    return c.geo.gap[k] > 0.0 && c.store.bond[k] != BondState::bonded && c.store.touching[k] == 0;
+}
 
 void expect_matches_kernel(const Case& before, const Case& after, const ForceBlock& f, std::size_t n, Tally& t) {
     const GeometryBlock& g = before.geo;
+    std::size_t n_open = 0;
+    for (std::size_t k = 0; k < n; ++k) n_open += open_slot(before, k) ? 1 : 0;
+    const bool mostly_open = 2 * n_open > n;  // the whole block goes to the scalar path
+    t.mostly_open += mostly_open ? 1 : 0;
     for (std::size_t k = 0; k < n; ++k) {
         const ContactStore& s0 = before.store;
         const ContactStore& s1 = after.store;
         const bool was = s0.touching[k] != 0, bonded = s0.bond[k] == BondState::bonded;
-        if (g.gap[k] > 0.0 && !bonded && !was) {
+        if (mostly_open) {
+            ASSERT_EQ(f.pass[k], ForceBlock::scalar) << k;
+            ASSERT_TRUE(same_bits(s1.fn[k], s0.fn[k])) << k;
+            ASSERT_TRUE(same_bits(s1.e_dashpot[k], s0.e_dashpot[k])) << k;
+            continue;
+        }
+        if (open_slot(before, k)) {
             // World::force_blocks' skip: linear forces zeroed, nothing else
             ASSERT_EQ(f.pass[k], ForceBlock::open) << k;
             ++t.open;
@@ -205,6 +220,7 @@ TEST(BlockForces, SteadySlotsAreTheKernelBitForBitAndTheRestAreLeftToIt) {
     EXPECT_GT(t.broke, 100u);
     EXPECT_GT(t.switched, 1000u);
     EXPECT_GT(t.scalar, t.broke + t.switched / 2);
+    EXPECT_GT(t.mostly_open, 0u);  // a short last block happened to be mostly open
 }
 
 TEST(BlockForces, ContactArraysSeeTheStoreFromTheirFirstContact) {
@@ -217,4 +233,29 @@ TEST(BlockForces, ContactArraysSeeTheStoreFromTheirFirstContact) {
     EXPECT_EQ(a.out.fn, a.in.fn);  // the same array, seen twice (block_forces.h)
     EXPECT_EQ(a.in.slipping[1], 1);
     EXPECT_EQ(a.kn, s.kn.data() + 2);
+}
+
+TEST(BlockForces, ABlockMostlyOfOpenSlotsIsLeftToTheScalarPath) {
+    std::mt19937_64 rng(4);
+    Case before;
+    fill(before, rng, 0, 0);
+    // 3 of every 4 slots unbonded, out of contact and staying out: open
+    std::size_t open = 0;
+    for (std::size_t k = 0; k < GeometryBlock::capacity; ++k) {
+        if (k % 4 == 0) continue;
+        before.store.bond[k] = BondState::none;
+        before.store.touching[k] = 0;
+        if (before.geo.gap[k] <= 0.0) before.geo.gap[k] = 1e-6;
+        ++open;
+    }
+    ASSERT_GT(2 * open, GeometryBlock::capacity);
+    Case after = before;
+    ForceBlock f;
+    block_forces(after.geo, ContactArrays::of(after.store, 0), f, GeometryBlock::capacity, after.dt, after.model);
+    for (std::size_t k = 0; k < GeometryBlock::capacity; ++k) {
+        ASSERT_EQ(f.pass[k], ForceBlock::scalar) << k;
+        ASSERT_TRUE(same_bits(after.store.fn[k], before.store.fn[k])) << k;
+        ASSERT_TRUE(same_bits(after.store.e_dashpot[k], before.store.e_dashpot[k])) << k;
+        ASSERT_EQ(after.store.slipping[k], before.store.slipping[k]) << k;
+    }
 }
