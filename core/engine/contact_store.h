@@ -40,6 +40,17 @@
 
 namespace demcal {
 
+// A planned move of a list entry (World::merge_candidates): entry `from` to slot `to`.
+struct EntryMove {
+    std::uint32_t from, to;
+};
+
+// Carries out the moves in their order on one array.
+template <class Vector>
+inline void apply_moves(Vector& v, const std::vector<EntryMove>& moves) {
+    for (const EntryMove& m : moves) v[m.to] = v[m.from];
+}
+
 // One contact between two bodies (i < j) or a body and a wall, in the exchange form.
 struct PairList {
     std::vector<std::uint64_t> key;  // (i << 32) | j, sorted ascending
@@ -49,10 +60,10 @@ struct PairList {
     void clear() { key.clear(); config.clear(); state.clear(); }
     // list maintenance (World's merge of neighbour candidates)
     bool bonded(std::size_t k) const { return state[k].bond == BondState::bonded; }
-    void move_entry(std::size_t from, std::size_t to) {
-        key[to] = key[from];
-        config[to] = config[from];
-        state[to] = state[from];
+    void move_entries(const std::vector<EntryMove>& moves) {
+        apply_moves(key, moves);
+        apply_moves(config, moves);
+        apply_moves(state, moves);
     }
     void resize(std::size_t n) { key.resize(n); config.resize(n); state.resize(n); }
     void init_entry(std::size_t k, std::uint64_t pair, const ContactConfig& cfg) {
@@ -130,8 +141,8 @@ public:
 
     // list maintenance (World's merge of neighbour candidates)
     bool bonded(std::size_t k) const { return bond[k] == BondState::bonded; }
-    void move_entry(std::size_t from, std::size_t to) {
-        for_each_array([&](auto& v) { v[to] = v[from]; });
+    void move_entries(const std::vector<EntryMove>& moves) {
+        for_each_array([&](auto& v) { apply_moves(v, moves); });
     }
     void resize(std::size_t n) { for_each_array([&](auto& v) { v.resize(n); }); }
     // A blank entry at position k (the ones after it move up by one): fill it with init_entry.

@@ -179,15 +179,20 @@ void World::accumulate_retired(const List& list, std::size_t k) {
 
 // In place, so a rebuild needs no second copy of the contact list (its config and state are
 // most of the engine's memory). Pass 1 walks the sorted list and the sorted candidates forwards,
-// compacting the survivors to the front (the write index never passes the read index) and
-// noting the new keys; pass 2 merges the new keys in from the back (the write index never falls
-// below the read index). The result is the same sorted list a merge into a fresh buffer gives.
+// noting the survivors, which are then compacted to the front (the write index never passes the
+// read index), and the new keys; pass 2 merges the new keys in from the back (the write index
+// never falls below the read index). The result is the same sorted list a merge into a fresh
+// buffer gives. The moves are planned first and then carried out array by array
+// (List::move_entries): the contact store has 22 arrays, and moving an entry across all of them
+// at once touched 44 streams (scene (c) at 10 k disks: the rebuild went from below 1 % of the
+// step to 5 % when the store became arrays).
 template <class List, class Mix>
 void World::merge_candidates(List& list, bool keep_bonded, Mix&& mix) {
     fresh_.clear();
+    std::vector<EntryMove> moves;
     std::size_t w = 0, a = 0, c = 0;
     auto keep = [&](std::size_t k) {
-        if (w != k) list.move_entry(k, w);
+        if (w != k) moves.push_back({static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(w)});
         ++w;
     };
     const std::size_t n_old = list.size();
@@ -203,19 +208,26 @@ void World::merge_candidates(List& list, bool keep_bonded, Mix&& mix) {
             ++c;
         }
     }
+    list.move_entries(moves);  // ascending: each source is read before it is overwritten
+    moves.clear();
     const std::size_t total = w + fresh_.size();
     list.resize(total);
+    std::vector<EntryMove> inits;  // (index into fresh_, slot)
     std::size_t o = total, i = w, j = fresh_.size();
     while (j > 0) {
         --o;
         if (i > 0 && list.key[i - 1] > fresh_[j - 1]) {
             --i;
-            list.move_entry(i, o);
+            moves.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(o)});
         } else {
             --j;
-            list.init_entry(o, fresh_[j], mix(fresh_[j]));
+            inits.push_back({static_cast<std::uint32_t>(j), static_cast<std::uint32_t>(o)});
         }
     }
+    // descending: each source is read before it is overwritten; no move reads a slot a new
+    // entry takes (those lie above every later source)
+    list.move_entries(moves);
+    for (const EntryMove& e : inits) list.init_entry(e.to, fresh_[e.from], mix(fresh_[e.from]));
     // The new keys are few after the first build: its capacity (a key per contact) is released.
     fresh_.clear();
     fresh_.shrink_to_fit();
