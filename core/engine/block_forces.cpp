@@ -4,6 +4,111 @@
 
 namespace demcal {
 
+namespace {
+
+// The stages of one slot, each the kernel's (contact_kernel.h) for a contact whose linear part
+// neither closes nor opens in this step, so that its closed fraction is 1 (closed) or 0 (open),
+// and whose bond, if any, holds: operand for operand, so the rounding is the same. Branches are
+// selects (& and | on bools, not && and ||, which GCC keeps as control flow). Inlined into the
+// vectorised loop of each build.
+
+struct Flags {
+    bool lin_absolute, dp_no_tension, dp_no_slip_shear;
+};
+
+struct LinearLane {
+    double fn, fs, e_slip_closed;  // e_slip_closed: the slip energy if the slot stays closed
+    bool slipping;
+};
+
+// update_linear with closed = 1 (the slot stays closed), or open_linear of a slot that was open
+// (nothing to book).
+[[gnu::always_inline]] inline LinearLane linear_lane(bool now, double gap, double d_dn, double d_ds, double kn,
+                                                     double ks, double fric, double fn_old, double fs_old,
+                                                     double e_slip_old, bool lin_absolute) {
+    const double closed = 1.0;
+    const double fn_incremental = fn_old + kn * closed * d_dn;
+    const double fn_closed = lin_absolute ? kn * (-gap) : (0.0 < fn_incremental ? fn_incremental : 0.0);
+    const double dds = closed * d_ds;
+    const double trial = fs_old - ks * dds;
+    const double limit = fric * fn_closed;
+    const bool slip = std::abs(trial) > limit;
+    const double fs_closed = slip ? std::copysign(std::abs(limit), trial) : trial;  // with_sign_of
+    const double slip_work =
+        -0.5 * (fs_old + fs_closed) * dds - (fs_closed * fs_closed - fs_old * fs_old) / (2.0 * ks);
+    const double e_slip_closed = slip & (ks > 0.0) ? e_slip_old + slip_work : e_slip_old;
+    const bool slipping = now & slip;
+    return {now ? fn_closed : 0.0, now ? fs_closed : 0.0, e_slip_closed, slipping};
+}
+
+struct DashpotLane {
+    double fdn, fds, e_dashpot;
+};
+
+// update_dashpots: active = 1 for a bonded slot and for a closed one; an open unbonded one has
+// none.
+[[gnu::always_inline]] inline DashpotLane dashpot_lane(bool now, bool bonded, const LinearLane& lin, double d_dn,
+                                                       double d_ds, double dt, double cn, double cs,
+                                                       double fdn_old, double fds_old, double e_dashpot_old,
+                                                       const Flags& m) {
+    const bool dashpots = bonded | now;
+    const double active = 1.0;
+    const double fdn_rate = active * cn * d_dn / dt;
+    const double fds_rate = -active * cs * d_ds / dt;
+    const double fdn_clipped = m.dp_no_tension & !bonded & (lin.fn + fdn_rate < 0.0) ? -lin.fn : fdn_rate;
+    const double fds_clipped = m.dp_no_slip_shear & lin.slipping ? 0.0 : fds_rate;
+    const double e_dashpot_active =
+        e_dashpot_old + 0.5 * ((fdn_old + fdn_clipped) * d_dn - (fds_old + fds_clipped) * d_ds);
+    return {dashpots ? fdn_clipped : 0.0, dashpots ? fds_clipped : 0.0, dashpots ? e_dashpot_active : e_dashpot_old};
+}
+
+struct BondLane {
+    double fn, fs, m;
+    bool breaks;
+};
+
+// update_bond, up to its verdict (a slot whose bond breaks goes to the scalar kernel).
+[[gnu::always_inline]] inline BondLane bond_lane(const GeometryBlock& g, std::size_t k, double d_dn, double d_ds,
+                                                 double d_theta, double pb_fn_old, double pb_fs_old,
+                                                 double pb_m_old, double ten, double coh, double tan_fa,
+                                                 double mcf) {
+    const double pb_fn = pb_fn_old + g.pb_kn_area[k] * d_dn;
+    const double pb_fs = pb_fs_old - g.pb_ks_area[k] * d_ds;
+    const double pb_m = pb_m_old - g.pb_kn_inertia[k] * d_theta;
+    const double radius = g.pb_radius[k];
+    const double area = 2.0 * radius;
+    const double sigma = -pb_fn / area + mcf * std::abs(pb_m) * radius / g.pb_inertia[k];
+    const double sigma_axial = -pb_fn / area;
+    const double tau_c = coh - sigma_axial * tan_fa;
+    const bool breaks = (sigma >= ten) | (std::abs(pb_fs) / area >= tau_c);
+    return {pb_fn, pb_fs, pb_m, breaks};
+}
+
+// The byte flags as doubles: a byte in the main loop makes GCC vectorise it 32 lanes wide
+// (8 registers per double), and it spilled most of its values to the stack.
+void widen_flags(const ContactArrays& c, ForceBlock& f, std::size_t n) {
+#pragma omp simd
+    for (std::size_t k = 0; k < n; ++k) {
+        f.was[k] = c.touching[k] != 0 ? 1.0 : 0.0;
+        f.bonded[k] = c.bond[k] == BondState::bonded ? 1.0 : 0.0;
+        f.clean[k] = c.carried[k] == 0.0f ? 1.0 : 0.0;
+        f.slipping[k] = c.in.slipping[k] != 0 ? 1.0 : 0.0;
+    }
+}
+
+// A block mostly of open slots (unbonded candidates out of contact: 80 % of the neighbour list
+// of bench_engine's relaxing packing (c)) is cheaper on the scalar path, which skips them with
+// one test each, than in this pass, which computes every slot (scene (c), 10 k disks, 1 thread:
+// 52.6 ns per particle-step without this test, 42-43 with it at shares 0.3-0.9 of open slots;
+// the last engine without the pass: 40.7).
+bool mostly_open(const GeometryBlock& g, const ForceBlock& f, std::size_t n) {
+    std::size_t open_slots = 0;
+    for (std::size_t k = 0; k < n; ++k) open_slots += (g.gap[k] > 0.0) & (f.bonded[k] == 0.0) & (f.was[k] == 0.0);
+    return 2 * open_slots > n;
+}
+
+}  // namespace
+
 // Compiled with -fno-math-errno -fno-trapping-math, as pair_geometry.cpp: every lane computes
 // both sides of each select (a discarded lane may divide by zero), and the values are those of
 // the scalar kernel.
@@ -12,32 +117,11 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
 void block_forces(const GeometryBlock& g, const ContactArrays& a, ForceBlock& f, std::size_t n, double dt,
                   const BlockModel& model) {
-    // Each line is the kernel's (contact_kernel.h) for a contact whose linear part neither closes
-    // nor opens in this step, so that its closed fraction is 1 (closed) or 0 (open), and whose
-    // bond, if any, holds: operand for operand, so the rounding is the same. Branches are
-    // selects (& and | on bools, not && and ||, which GCC keeps as control flow).
-    const bool lin_absolute = model.lin_mode == 0;
-    const bool dp_no_tension = (model.dp_mode & 1) != 0;
-    const bool dp_no_slip_shear = (model.dp_mode & 2) != 0;
+    const Flags m{model.lin_mode == 0, (model.dp_mode & 1) != 0, (model.dp_mode & 2) != 0};
     const double fric = model.fric, tan_fa = model.pb_tan_fa, mcf = model.pb_mcf;
     const ContactArrays c = a;  // locals: the stores below cannot change the pointers
-    // The byte flags, widened first: a byte in the main loop makes GCC vectorise it 32 lanes
-    // wide (8 registers per double), and it spilled most of its values to the stack.
-#pragma omp simd
-    for (std::size_t k = 0; k < n; ++k) {
-        f.was[k] = c.touching[k] != 0 ? 1.0 : 0.0;
-        f.bonded[k] = c.bond[k] == BondState::bonded ? 1.0 : 0.0;
-        f.clean[k] = c.carried[k] == 0.0f ? 1.0 : 0.0;
-        f.slipping[k] = c.in.slipping[k] != 0 ? 1.0 : 0.0;
-    }
-    // A block mostly of open slots (unbonded candidates out of contact: 80 % of the neighbour
-    // list of bench_engine's relaxing packing (c)) is cheaper on the scalar path, which skips
-    // them with one test each, than in this pass, which computes every slot (scene (c), 10 k
-    // disks, 1 thread: 52.6 ns per particle-step without this test, 42-43 with it at shares
-    // 0.3-0.9 of open slots; the last engine without the pass: 40.7).
-    std::size_t open_slots = 0;
-    for (std::size_t k = 0; k < n; ++k) open_slots += (g.gap[k] > 0.0) & (f.bonded[k] == 0.0) & (f.was[k] == 0.0);
-    if (2 * open_slots > n) {
+    widen_flags(c, f, n);
+    if (mostly_open(g, f, n)) {
         for (std::size_t k = 0; k < n; ++k) f.pass[k] = ForceBlock::scalar;
         return;
     }
@@ -48,57 +132,21 @@ void block_forces(const GeometryBlock& g, const ContactArrays& a, ForceBlock& f,
         const bool was = f.was[k] != 0.0;
         const bool bonded = f.bonded[k] != 0.0;
         const bool open = (gap > 0.0) & !bonded & !was;  // World::force_blocks' skip
-        const double kn = c.kn[k], ks = c.ks[k];
         const double fn_old = c.in.fn[k], fs_old = c.in.fs[k], fdn_old = c.in.fdn[k], fds_old = c.in.fds[k];
         const double e_slip_old = c.in.e_slip[k], e_dashpot_old = c.in.e_dashpot[k];
-
-        // update_linear with closed = 1 (the slot stays closed) ...
-        const double closed = 1.0;
-        const double fn_incremental = fn_old + kn * closed * d_dn;
-        const double fn_closed = lin_absolute ? kn * (-gap) : (0.0 < fn_incremental ? fn_incremental : 0.0);
-        const double dds = closed * d_ds;
-        const double trial = fs_old - ks * dds;
-        const double limit = fric * fn_closed;
-        const bool slip = std::abs(trial) > limit;
-        const double fs_closed = slip ? std::copysign(std::abs(limit), trial) : trial;  // with_sign_of
-        const double slip_work =
-            -0.5 * (fs_old + fs_closed) * dds - (fs_closed * fs_closed - fs_old * fs_old) / (2.0 * ks);
-        const double e_slip_closed = slip & (ks > 0.0) ? e_slip_old + slip_work : e_slip_old;
-        // ... or open_linear of a slot that was open (nothing to book)
-        const double fn = now ? fn_closed : 0.0;
-        const double fs = now ? fs_closed : 0.0;
-        const bool slipping = now & slip;
-
-        // update_dashpots: active = 1 for a bonded slot and for a closed one; an open unbonded
-        // one has none
-        const bool dashpots = bonded | now;
-        const double active = 1.0;
-        const double fdn_rate = active * c.cn[k] * d_dn / dt;
-        const double fds_rate = -active * c.cs[k] * d_ds / dt;
-        const double fdn_clipped = dp_no_tension & !bonded & (fn + fdn_rate < 0.0) ? -fn : fdn_rate;
-        const double fds_clipped = dp_no_slip_shear & slipping ? 0.0 : fds_rate;
-        const double e_dashpot_active =
-            e_dashpot_old + 0.5 * ((fdn_old + fdn_clipped) * d_dn - (fds_old + fds_clipped) * d_ds);
-        const double fdn = dashpots ? fdn_clipped : 0.0;
-        const double fds = dashpots ? fds_clipped : 0.0;
-        const double e_dashpot = dashpots ? e_dashpot_active : e_dashpot_old;
-
-        // update_bond, up to its verdict (a slot whose bond breaks goes to the scalar kernel)
         const double pb_fn_old = c.in.pb_fn[k], pb_fs_old = c.in.pb_fs[k], pb_m_old = c.in.pb_m[k];
-        const double pb_fn = pb_fn_old + g.pb_kn_area[k] * d_dn;
-        const double pb_fs = pb_fs_old - g.pb_ks_area[k] * d_ds;
-        const double pb_m = pb_m_old - g.pb_kn_inertia[k] * d_theta;
-        const double radius = g.pb_radius[k];
-        const double area = 2.0 * radius;
-        const double sigma = -pb_fn / area + mcf * std::abs(pb_m) * radius / g.pb_inertia[k];
-        const double sigma_axial = -pb_fn / area;
-        const double tau_c = c.pb_coh[k] - sigma_axial * tan_fa;
-        const bool breaks = (sigma >= c.pb_ten[k]) | (std::abs(pb_fs) / area >= tau_c);
-        const double bfn = bonded ? pb_fn : 0.0, bfs = bonded ? pb_fs : 0.0, bm = bonded ? pb_m : 0.0;
+
+        const LinearLane lin =
+            linear_lane(now, gap, d_dn, d_ds, c.kn[k], c.ks[k], fric, fn_old, fs_old, e_slip_old, m.lin_absolute);
+        const DashpotLane dp =
+            dashpot_lane(now, bonded, lin, d_dn, d_ds, dt, c.cn[k], c.cs[k], fdn_old, fds_old, e_dashpot_old, m);
+        const BondLane pb = bond_lane(g, k, d_dn, d_ds, d_theta, pb_fn_old, pb_fs_old, pb_m_old, c.pb_ten[k],
+                                      c.pb_coh[k], tan_fa, mcf);
+        const double bfn = bonded ? pb.fn : 0.0, bfs = bonded ? pb.fs : 0.0, bm = bonded ? pb.m : 0.0;
 
         // the resultant along n and t, then World::force_blocks' force and torques
-        const double r_fn = fn + fdn + bfn;
-        const double r_fs = fs + fds + bfs;
+        const double r_fn = lin.fn + dp.fdn + bfn;
+        const double r_fs = lin.fs + dp.fds + bfs;
         const double nx = g.nx[k], ny = g.ny[k];
         const double fx = nx * r_fn + -ny * r_fs;
         const double fy = ny * r_fn + nx * r_fs;
@@ -107,19 +155,19 @@ void block_forces(const GeometryBlock& g, const ContactArrays& a, ForceBlock& f,
 
         // An open slot's values above are World::force_blocks' skip (linear forces zero, energies
         // and bond as they were): it is written like a steady one. A scalar slot keeps its state.
-        const bool steady = !open & (now == was) & !(bonded & breaks) & (f.clean[k] != 0.0);
+        const bool steady = !open & (now == was) & !(bonded & pb.breaks) & (f.clean[k] != 0.0);
         const bool write = steady | open;
         const bool slipping_old = f.slipping[k] != 0.0;
-        c.out.fn[k] = write ? fn : fn_old;
-        c.out.fs[k] = write ? fs : fs_old;
-        c.out.fdn[k] = write ? fdn : fdn_old;
-        c.out.fds[k] = write ? fds : fds_old;
-        f.slipping[k] = (write ? slipping : slipping_old) ? 1.0 : 0.0;
-        c.out.e_slip[k] = write & now ? e_slip_closed : e_slip_old;
-        c.out.e_dashpot[k] = write ? e_dashpot : e_dashpot_old;
-        c.out.pb_fn[k] = write & bonded ? pb_fn : pb_fn_old;
-        c.out.pb_fs[k] = write & bonded ? pb_fs : pb_fs_old;
-        c.out.pb_m[k] = write & bonded ? pb_m : pb_m_old;
+        c.out.fn[k] = write ? lin.fn : fn_old;
+        c.out.fs[k] = write ? lin.fs : fs_old;
+        c.out.fdn[k] = write ? dp.fdn : fdn_old;
+        c.out.fds[k] = write ? dp.fds : fds_old;
+        f.slipping[k] = (write ? lin.slipping : slipping_old) ? 1.0 : 0.0;
+        c.out.e_slip[k] = write & now ? lin.e_slip_closed : e_slip_old;
+        c.out.e_dashpot[k] = write ? dp.e_dashpot : e_dashpot_old;
+        c.out.pb_fn[k] = write & bonded ? pb.fn : pb_fn_old;
+        c.out.pb_fs[k] = write & bonded ? pb.fs : pb_fs_old;
+        c.out.pb_m[k] = write & bonded ? pb.m : pb_m_old;
         f.fx[k] = fx;
         f.fy[k] = fy;
         f.ti[k] = -(r1x * fy - r1y * fx) - bm;

@@ -113,15 +113,9 @@ public:
 
     // f(array) for every per-contact array (resize, move, insert, memory)
     template <class F>
-    void for_each_array(F&& f) {
-        f(key), f(kn), f(ks), f(cn), f(cs), f(fn), f(fs), f(fdn), f(fds), f(e_dashpot), f(e_slip);
-        f(carried), f(carry_age), f(slipping), f(touching), f(bond);
-        f(pb_ten), f(pb_coh), f(pb_fn), f(pb_fs), f(pb_m), f(e_break);
-    }
+    void for_each_array(F&& f) { each_array(*this, f); }
     template <class F>
-    void for_each_array(F&& f) const {
-        const_cast<ContactStore*>(this)->for_each_array([&](const auto& v) { f(v); });
-    }
+    void for_each_array(F&& f) const { each_array(*this, f); }
 
     std::size_t size() const { return key.size(); }
     void clear() { for_each_array([](auto& v) { v.clear(); }); }
@@ -153,6 +147,15 @@ public:
     double retired_dashpot(std::size_t k) const { return e_dashpot[k]; }
     double retired_slip(std::size_t k) const { return e_slip[k]; }
     double retired_break(std::size_t k) const { return e_break[k]; }
+
+private:
+    // the one list of the arrays, for both constnesses
+    template <class Self, class F>
+    static void each_array(Self& s, F& f) {
+        f(s.key), f(s.kn), f(s.ks), f(s.cn), f(s.cs), f(s.fn), f(s.fs), f(s.fdn), f(s.fds), f(s.e_dashpot);
+        f(s.e_slip), f(s.carried), f(s.carry_age), f(s.slipping), f(s.touching), f(s.bond);
+        f(s.pb_ten), f(s.pb_coh), f(s.pb_fn), f(s.pb_fs), f(s.pb_m), f(s.e_break);
+    }
 };
 
 }  // namespace demcal
