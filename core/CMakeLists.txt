@@ -10,6 +10,7 @@ add_library(demcal_core STATIC
   engine/world.cpp
   engine/pair_geometry.cpp
   engine/block_forces.cpp
+  engine/body_update.cpp
   engine/probes.cpp
   engine/snapshot.cpp
   engine/timestep_estimate.cpp
@@ -39,9 +40,9 @@ add_library(demcal_core STATIC
 )
 demcal_layer_includes(demcal_core core)
 target_link_libraries(demcal_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE demcal_warnings)
-# The vectorised contact geometry and force law (engine/pair_geometry.cpp explains): errno and FP
+# The vectorised contact geometry, force law and body updates (engine/pair_geometry.cpp explains): errno and FP
 # traps, and no fused multiply-add, so that the values are the scalar code's.
-set_source_files_properties(engine/pair_geometry.cpp engine/block_forces.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
+set_source_files_properties(engine/pair_geometry.cpp engine/block_forces.cpp engine/body_update.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 if(DEMCAL_SANITIZE)
   target_compile_options(demcal_core PRIVATE -O1)
 endif()

@@ -11,11 +11,15 @@
 namespace demcal {
 
 double dashpot_timestep_factor(double beta) {
-    // Written as 1/(sqrt(1+b^2)+b) to stay accurate for large beta (no cancellation).
+    // Written as 1/(sqrt(1+b^2)+b) to stay accurate for large beta (no cancellation). Without a
+    // dashpot the formula is exactly 1: returned without its square root and division (the
+    // timestep estimate runs at every rebuild, every few steps in genesis).
+    if (beta == 0.0) return 1.0;
     return 1.0 / (std::sqrt(1.0 + beta * beta) + beta);
 }
 
 double dashpot_inflated(double k, double beta) {
+    if (beta == 0.0) return k;  // k / (1 * 1), exactly
     const double f = dashpot_timestep_factor(beta);
     return k / (f * f);
 }

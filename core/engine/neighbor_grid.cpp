@@ -70,44 +70,40 @@ void bin_bodies(const Bodies& b, const GridShape& g, std::vector<std::uint32_t>&
     for (std::size_t i = 0; i < n; ++i) sorted[cursor[cell_of[i]]++] = static_cast<std::uint32_t>(i);
 }
 
-// Stage 3: a full 3x3 stencil around every cell, emitting each close pair once as (min, max);
-// duplicates (possible when the periodic direction has fewer than 3 cells) are left to stage 4.
-void sweep_stencil(const Bodies& b, const GridShape& g, double margin, const std::vector<std::uint32_t>& start,
-                   const std::vector<std::uint32_t>& sorted, std::vector<std::uint64_t>& pairs) {
-    auto check = [&](std::uint32_t i, std::uint32_t j) {
-        double dx = b.x[j] - b.x[i];
-        if (g.periodic) dx = min_image(dx, g.period);
-        const double dy = b.y[j] - b.y[i];
-        const double reach = b.radius[i] + b.radius[j] + margin;
-        if (dx * dx + dy * dy < reach * reach) pairs.push_back(pair_key(i, j));
-    };
-    // the neighbour cell (cx + ox, cy + oy), or -1 outside a non-periodic grid
-    auto neighbour = [&](std::size_t cx, std::size_t cy, long ox, long oy) -> long {
-        const long ncy = static_cast<long>(cy) + oy;
-        if (ncy < 0 || ncy >= static_cast<long>(g.ny)) return -1;
-        long ncx = static_cast<long>(cx) + ox;
-        if (g.periodic) ncx = (ncx + static_cast<long>(g.nx)) % static_cast<long>(g.nx);
-        else if (ncx < 0 || ncx >= static_cast<long>(g.nx)) return -1;
-        return ncy * static_cast<long>(g.nx) + ncx;
-    };
-    for (std::size_t cy = 0; cy < g.ny; ++cy) {
-        for (std::size_t cx = 0; cx < g.nx; ++cx) {
-            const std::size_t c = cy * g.nx + cx;
-            for (std::uint32_t a = start[c]; a < start[c + 1]; ++a) {
-                const std::uint32_t i = sorted[a];
-                for (long oy = -1; oy <= 1; ++oy) {
-                    for (long ox = -1; ox <= 1; ++ox) {
-                        const long nc = neighbour(cx, cy, ox, oy);
-                        if (nc < 0) continue;
-                        const auto ncu = static_cast<std::size_t>(nc);
-                        for (std::uint32_t e = start[ncu]; e < start[ncu + 1]; ++e) {
-                            const std::uint32_t j = sorted[e];
-                            if (j > i) check(i, j);
-                        }
-                    }
+// Stage 3, for bodies [i0, i1) in index order: the bodies j > i of the 3x3 cells around i's cell
+// whose surface gap is below margin, appended as (i, j). Each body's few pairs are sorted (and,
+// when a periodic row has fewer than 3 cells and so meets a cell twice, made unique) in place,
+// so the whole range comes out ascending: no sort of the full list (which was a fifth of the
+// search), and ranges of bodies can be searched on separate threads and joined in order.
+void sweep_bodies(const Bodies& b, const GridShape& g, double margin, const std::vector<std::uint32_t>& cell_of,
+                  const std::vector<std::uint32_t>& start, const std::vector<std::uint32_t>& sorted,
+                  std::size_t i0, std::size_t i1, std::vector<std::uint64_t>& pairs) {
+    const auto nx = static_cast<long>(g.nx), ny = static_cast<long>(g.ny);
+    const bool repeats = g.periodic && g.nx < 3;
+    for (std::size_t ii = i0; ii < i1; ++ii) {
+        const auto i = static_cast<std::uint32_t>(ii);
+        const long cx = static_cast<long>(cell_of[i] % g.nx), cy = static_cast<long>(cell_of[i] / g.nx);
+        const std::size_t first = pairs.size();
+        for (long ncy = std::max(0L, cy - 1); ncy <= std::min(ny - 1, cy + 1); ++ncy) {
+            for (long ox = -1; ox <= 1; ++ox) {
+                long ncx = cx + ox;
+                if (g.periodic) ncx = (ncx + nx) % nx;
+                else if (ncx < 0 || ncx >= nx) continue;
+                const auto nc = static_cast<std::size_t>(ncy * nx + ncx);
+                for (std::uint32_t e = start[nc]; e < start[nc + 1]; ++e) {
+                    const std::uint32_t j = sorted[e];
+                    if (j <= i) continue;
+                    double dx = b.x[j] - b.x[i];
+                    if (g.periodic) dx = min_image(dx, g.period);
+                    const double dy = b.y[j] - b.y[i];
+                    const double reach = b.radius[i] + b.radius[j] + margin;
+                    if (dx * dx + dy * dy < reach * reach) pairs.push_back(pair_key(i, j));
                 }
             }
         }
+        const auto begin = pairs.begin() + static_cast<std::ptrdiff_t>(first);
+        std::sort(begin, pairs.end());
+        if (repeats) pairs.erase(std::unique(begin, pairs.end()), pairs.end());
     }
 }
 
@@ -115,15 +111,30 @@ void sweep_stencil(const Bodies& b, const GridShape& g, double margin, const std
 
 void NeighborGrid::find_pairs(const Bodies& b, double margin,
                               const std::optional<std::pair<double, double>>& periodic_x,
-                              std::vector<std::uint64_t>& pairs) {
+                              std::vector<std::uint64_t>& pairs, int threads) {
     pairs.clear();
     if (b.size() < 2) return;
     const GridShape g = shape_of(b, margin, periodic_x);
     bin_bodies(b, g, cell_of_, cell_start_, sorted_, cursor_);
-    sweep_stencil(b, g, margin, cell_start_, sorted_, pairs);
-    // Stage 4: the order World's merge needs (ascending keys), each pair once.
-    std::sort(pairs.begin(), pairs.end());
-    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    const std::size_t n = b.size();
+    const auto team = static_cast<std::size_t>(n >= parallel_search_min && threads > 1 ? threads : 1);
+    if (team == 1) {
+        sweep_bodies(b, g, margin, cell_of_, cell_start_, sorted_, 0, n, pairs);
+        return;
+    }
+    // Thread t searches bodies [n t / team, n (t+1) / team): thread 0 into `pairs`, the others
+    // into lists of their own, joined after it in thread order, which is body order: the same
+    // list on any team. The others' lists are released after the join (a kept copy would add
+    // 8 B per pair to the state between searches).
+    if (parts_.size() < team - 1) parts_.resize(team - 1);
+#pragma omp parallel for num_threads(threads) schedule(static, 1)
+    for (std::size_t t = 0; t < team; ++t)
+        sweep_bodies(b, g, margin, cell_of_, cell_start_, sorted_, n * t / team, n * (t + 1) / team,
+                     t == 0 ? pairs : parts_[t - 1]);
+    for (auto& part : parts_) {
+        pairs.insert(pairs.end(), part.begin(), part.end());
+        std::vector<std::uint64_t>().swap(part);
+    }
 }
 
 }  // namespace demcal

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
 #include "core/engine/block_forces.h"
+#include "core/engine/body_update.h"
 #include "core/engine/contact_kernel.h"
 #include "core/engine/min_image.h"
 #include "core/engine/pair_geometry.h"
@@ -49,17 +51,17 @@ struct HotState {
     bool slipping, touching;
     double pb_fn = 0.0, pb_fs = 0.0, pb_m = 0.0, e_break = 0.0;
 };
-// Below this many contacts the force loop runs on one thread whatever the host asked for: the
-// threads' wake-up (passive waiting, runner/omp_wait_policy.h) and the serial stages around the
-// loop (switching corrections, walls, ledger) outweigh the split. Measured idle on 2 cores,
-// 1 vs 2 threads with the loop parallel: the standard wave strip (2 619 disks, ~6 000 contacts)
-// 21.5 vs 28.9 s; the bonded lattice of bench_engine (only the contacts the pulse opens switch)
-// gains 1.27x at 7 500 contacts and 1.39x at 30 000. The result is bit-identical either way.
-constexpr std::size_t parallel_min = 8192;
-// The Verlet and local-damping loops do a few flops per body, less than a parallel region's
-// start and join for a few thousand disks (perf: a quarter of the 1 646-disk UCS step went to
-// libgomp on 2 threads); they pay off on the large packings of bench_engine.
-constexpr std::size_t parallel_min_bodies = 16384;
+// Below this many contacts every stage runs on one thread whatever the host asked for: the
+// threads' start and join at each parallel region (runner/omp_wait_policy.h: a short spin, then
+// sleep) and the serial stages around them (switching corrections, walls, ledger) outweigh the
+// split. The result is bit-identical either way. Measured idle on 2 cores with the short spin
+// (GOMP_SPINCOUNT=1000): the paper's UCS (1 646 disks, ~4 000 contacts) EXPERIMENT_UCS; with the
+// former passive waiting a second thread was a loss up to ~8 000 contacts (the standard wave
+// strip, 2 619 disks: 21.5 s on one thread, 28.9 s on two).
+constexpr std::size_t parallel_min = 2048;
+// The Verlet and local-damping loops do a few flops per body: they share the force stage's team
+// (and its probe's verdict) from this many bodies on.
+constexpr std::size_t parallel_min_bodies = 1024;
 }  // namespace
 
 double TimeFunction::value(double time) const {
@@ -268,7 +270,7 @@ void bond_contact(ContactStore& contacts, std::size_t c, const BondDef& bd, cons
 
 void World::rebuild() {
     const Bodies& b = bodies_;
-    grid_.find_pairs(b, margin_, settings_.periodic_x, candidates_);
+    grid_.find_pairs(b, margin_, settings_.periodic_x, candidates_, search_threads_);
 
     // Surviving pairs keep their state, new pairs are mixed, bonded pairs are kept even when
     // they left the margin.
@@ -277,13 +279,18 @@ void World::rebuild() {
         return mix_ball_ball(settings_.model, b.radius[i], b.radius[j], inertial_mass(i), inertial_mass(j));
     });
 
-    // Ball-wall candidates (few walls: a direct loop), merged the same way.
+    // Ball-wall candidates (few walls: a direct loop), merged the same way. Most bodies are far
+    // from every wall: a squared distance beyond the reach by a relative 1e-9 (far more than its
+    // rounding) rules a body out before the exact test (hypot, 3-4 % of a genesis run when it
+    // ran on every body), so the list is the one of the exact test alone.
     candidates_.clear();
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         for (std::size_t i = 0; i < b.size(); ++i) {
             const Vec2 p{b.x[i], b.y[i]};
-            const Vec2 q = closest_on_segment(p, walls_[w].p0, walls_[w].p1);
-            if ((q - p).norm() - b.radius[i] < margin_)
+            const Vec2 d = closest_on_segment(p, walls_[w].p0, walls_[w].p1) - p;
+            const double reach = (b.radius[i] + margin_) * (1.0 + 1e-9);
+            if (d.x * d.x + d.y * d.y >= reach * reach) continue;
+            if (d.norm() - b.radius[i] < margin_)
                 candidates_.push_back(pair_key(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(w)));
         }
     }
@@ -439,6 +446,7 @@ void World::set_model(const ContactModelDef& model) {
 // the step
 
 void World::step(const RunContext& ctx) {
+    search_threads_ = ctx.threads;
     if (need_rebuild_) rebuild();
     if (!e_initial_set_) {
         e_initial_ = energy().balance();
@@ -487,25 +495,30 @@ void World::integrate(int threads) {
     const bool periodic = settings_.periodic_x.has_value();
     const double lo = periodic ? settings_.periodic_x->first : 0.0;
     const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
-    (void)threads;
     // Per body and independent; the max is order-free, so any thread count gives the same bits.
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : max_d2) if (n >= parallel_min_bodies)
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::uint8_t fixed = b.fixed[i];
-        if (!(fixed & dof_x)) b.vx[i] += dt * (b.fx[i] + b.dfx[i]) * b.inv_mass[i];
-        if (!(fixed & dof_y)) b.vy[i] += dt * (b.fy[i] + b.dfy[i]) * b.inv_mass[i];
-        if (!(fixed & dof_rot)) b.omega[i] += dt * (b.torque[i] + b.dtorque[i]) * b.inv_inertia[i];
-        b.x[i] += dt * b.vx[i];
-        b.y[i] += dt * b.vy[i];
-        b.theta[i] += dt * b.omega[i];
-        double ddx = b.x[i] - b.x_ref[i];
-        if (periodic) {
-            if (b.x[i] < lo || b.x[i] >= lo + period) b.x[i] -= period * std::floor((b.x[i] - lo) / period);
-            ddx = b.x[i] - b.x_ref[i];
-            ddx = min_image(ddx, period);
+    // Non-periodic worlds take the vectorised loop (body_update.h), each thread its range.
+    const bool team = body_team(threads);
+    if (!periodic) {
+#pragma omp parallel num_threads(threads) if (team) reduction(max : max_d2)
+        {
+            const auto t = static_cast<std::size_t>(omp_thread()), nt = static_cast<std::size_t>(omp_team());
+            max_d2 = std::max(max_d2, verlet_bodies(b, n * t / nt, n * (t + 1) / nt, dt));
         }
-        const double ddy = b.y[i] - b.y_ref[i];
-        max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
+    } else {
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : max_d2) if (team)
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::uint8_t fixed = b.fixed[i];
+            if (!(fixed & dof_x)) b.vx[i] += dt * (b.fx[i] + b.dfx[i]) * b.inv_mass[i];
+            if (!(fixed & dof_y)) b.vy[i] += dt * (b.fy[i] + b.dfy[i]) * b.inv_mass[i];
+            if (!(fixed & dof_rot)) b.omega[i] += dt * (b.torque[i] + b.dtorque[i]) * b.inv_inertia[i];
+            b.x[i] += dt * b.vx[i];
+            b.y[i] += dt * b.vy[i];
+            b.theta[i] += dt * b.omega[i];
+            if (b.x[i] < lo || b.x[i] >= lo + period) b.x[i] -= period * std::floor((b.x[i] - lo) / period);
+            const double ddx = min_image(b.x[i] - b.x_ref[i], period);
+            const double ddy = b.y[i] - b.y_ref[i];
+            max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
+        }
     }
     max_disp_since_build_ = std::sqrt(max_d2);
     double wall_step = 0.0;
@@ -569,6 +582,7 @@ inline ContactResultant advance_contact(ContactStore& s, std::size_t c, const Ge
 // Contacts per block of the force stage: the geometry of a block (pair_geometry.h, 184 B per
 // contact) stays in L1 between the two passes.
 constexpr std::size_t force_block = GeometryBlock::capacity;
+static_assert(force_block <= 256, "force_blocks indexes a block's slots with a byte");
 
 }  // namespace
 
@@ -583,10 +597,12 @@ void World::contact_forces(int threads) {
     // Sums per body (design note). Each contact adds its force to its two bodies as soon as it
     // is computed, contact by contact: so a body's sum is the fold of its contacts' terms in
     // contact order from +0, whatever the thread count. Thread t owns a contiguous range of
-    // blocks; a body all of whose contacts lie in one thread's range is added to by that thread
-    // only, directly; the few bodies on the seams between ranges (force_owner_ == shared_body)
-    // get their terms appended to the thread's list instead, and the lists are added after the
-    // loop in thread order, which is contact order. A contact that carries no force adds nothing:
+    // blocks; a body's owner is the first thread whose range touches it, and it adds its terms
+    // to the sum directly (they come first in contact order); the other threads that touch it
+    // (a seam body) append theirs to their lists, which are added after the loop in thread order,
+    // which is contact order. (When every seam body's terms all went to the lists, a specimen
+    // numbered in placement order, where most bodies are seam bodies, ran its force stage slower
+    // on 2 threads than on one: 59 against 49 us per stage for the paper's UCS.) A contact that carries no force adds nothing:
     // a sum that starts at +0 is never -0, so a +-0 term would not change it. (The former
     // per-contact slots and the CSR gather over them cost 36 B per contact, written and read
     // back every step.)
@@ -634,6 +650,11 @@ constexpr double probe_time = 0.02;  // [s]
 constexpr int probe_stages = 32;
 constexpr std::uint64_t settled_factor = 30;
 }  // namespace
+
+bool World::body_team(int threads) const {
+    return threads > 1 && bodies_.size() >= parallel_min_bodies && contacts_.size() >= parallel_min &&
+           !team_probe_wants_one_thread();
+}
 
 bool World::team_probe_wants_one_thread() const {
     using Phase = TeamProbe::Phase;
@@ -724,8 +745,46 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
             mine.shared.push_back({body, fx, fy, tq});
         }
     };
+    // The first bodies' sums. The list is sorted by (i, j), so the contacts of body i as first
+    // body come in a run: its terms are added in a register from the sum as it stood, and
+    // stored once at the end of the run. The same additions in the same order, hence the same
+    // bits; but not a chain of loads of the value just stored (a store-forwarding round trip per
+    // term on the same address: a fifth of this loop's time in genesis). Bodies off this thread
+    // (seams) keep the list.
+    struct FirstBody {
+        std::uint32_t body = std::numeric_limits<std::uint32_t>::max();
+        bool held = false;  // body's sum is in fx, fy, tq
+        double fx = 0.0, fy = 0.0, tq = 0.0;
+    } first;
+    auto flush_first = [&] {
+        if (!first.held) return;
+        sums.fx[first.body] = first.fx;
+        sums.fy[first.body] = first.fy;
+        sums.torque[first.body] = first.tq;
+        first.held = false;
+    };
+    auto add_first = [&](std::uint32_t body, double fx, double fy, double tq) {
+        if (body != first.body) {
+            flush_first();
+            first.body = body;
+            if (!owned || owner[body] == me) {
+                first.held = true;
+                first.fx = sums.fx[body];
+                first.fy = sums.fy[body];
+                first.tq = sums.torque[body];
+            }
+        }
+        if (first.held) {
+            first.fx += fx;
+            first.fy += fy;
+            first.tq += tq;
+        } else {
+            mine.shared.push_back({body, fx, fy, tq});
+        }
+    };
     GeometryBlock geo;
     ForceBlock law;
+    std::uint8_t busy[force_block];  // the block's slots that are not open, in slot order
     for (std::size_t blk = blk0; blk < blk1; ++blk) {
         const std::size_t c0 = blk * force_block, c1 = std::min(nc, c0 + force_block);
         if (periodic) {
@@ -735,11 +794,19 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
             gather_block_geometry(b, keys, c0, c1 - c0, dt, at_rest_, bond_stiffness, geo);
         }
         block_forces(geo, ContactArrays::of(store, c0), law, c1 - c0, dt, block_model);
-        for (std::size_t c = c0; c < c1; ++c) {
-            const std::size_t k = c - c0;
-            if (law.pass[k] == ForceBlock::open) continue;
+        // Open slots (a loose packing's candidates, half of them in genesis) add nothing; a
+        // branch per slot on them was mispredicted in mixed blocks, so they are dropped first
+        // without one.
+        std::size_t n_busy = 0;
+        for (std::size_t k = 0; k < c1 - c0; ++k) {
+            busy[n_busy] = static_cast<std::uint8_t>(k);
+            n_busy += law.pass[k] != ForceBlock::open ? 1 : 0;
+        }
+        for (std::size_t m = 0; m < n_busy; ++m) {
+            const std::size_t k = busy[m];
+            const std::size_t c = c0 + k;
             if (law.pass[k] == ForceBlock::steady) {
-                add(key_first(keys[c]), -law.fx[k], -law.fy[k], law.ti[k]);
+                add_first(key_first(keys[c]), -law.fx[k], -law.fy[k], law.ti[k]);
                 add(key_second(keys[c]), law.fx[k], law.fy[k], law.tj[k]);
                 continue;
             }
@@ -761,11 +828,12 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
             const Vec2 r1{geo.r1x[k], geo.r1y[k]};
             const Vec2 r2 = r1 - Vec2{geo.dx[k], geo.dy[k]};  // x_c - x_j
             const Vec2 f2 = n * r.fn + tangent * r.fs;
-            add(key_first(keys[c]), -f2.x, -f2.y, -r1.cross(f2) - r.moment);
+            add_first(key_first(keys[c]), -f2.x, -f2.y, -r1.cross(f2) - r.moment);
             add(key_second(keys[c]), f2.x, f2.y, r2.cross(f2) + r.moment);
             if (r.broke) ++mine.broke;
         }
     }
+    flush_first();
 }
 
 void World::join_force_stage() {
@@ -832,9 +900,9 @@ void World::balance_force_split(int team) {
 }
 
 void World::build_force_owners(const std::vector<std::size_t>& split) {
-    // Thread t's contacts are blocks [split[t], split[t+1]). A body touched from two ranges is a
-    // seam body.
-    constexpr std::uint16_t none = shared_body - 1;
+    // Thread t's contacts are blocks [split[t], split[t+1]). A body's owner is the first range
+    // that touches it; one touched from two ranges is a seam body.
+    constexpr std::uint16_t none = 0xffff;
     force_owner_.assign(bodies_.size(), none);
     const std::size_t nc = contacts_.size();
     for (std::size_t t = 0; t + 1 < split.size(); ++t) {
@@ -843,7 +911,6 @@ void World::build_force_owners(const std::vector<std::size_t>& split) {
             for (const std::uint32_t body : {key_first(contacts_.key[c]), key_second(contacts_.key[c])}) {
                 std::uint16_t& o = force_owner_[body];
                 if (o == none) o = static_cast<std::uint16_t>(t);
-                else if (o != t) o = shared_body;
             }
         }
     }
@@ -1055,34 +1122,15 @@ void World::constraint_work() {
 }
 
 void World::damping(int threads) {
+    // Per body and independent (body_update.h), each thread its range: any team, the same bits.
     Bodies& b = bodies_;
     const std::size_t n = b.size();
     const double dt = dt_;
-    (void)threads;
-#pragma omp parallel for num_threads(threads) schedule(static) if (n >= parallel_min_bodies)
-    for (std::size_t i = 0; i < n; ++i) {
-        const double alpha = b.local_damping[i];
-        if (alpha == 0.0) {
-            b.dfx[i] = b.dfy[i] = b.dtorque[i] = 0.0;
-            continue;
-        }
-        // F_loc = -alpha |F| sign(v) per degree of freedom (physics.md §2). copysign rather than a
-        // branch on the sign of v, which the predictor misses half the time (11 % of a UCS step
-        // went here); the same bits as -alpha |F| (+-1), zeros' signs included.
-        auto damp = [&](double f, double v) {
-            const double m = std::copysign(alpha * std::abs(f), -v);
-            return v == 0.0 ? 0.0 : m;
-        };
-        b.dfx[i] = (b.fixed[i] & dof_x) ? 0.0 : damp(b.fx[i], b.vx[i]);
-        b.dfy[i] = (b.fixed[i] & dof_y) ? 0.0 : damp(b.fy[i], b.vy[i]);
-        b.dtorque[i] = (b.fixed[i] & dof_rot) ? 0.0 : damp(b.torque[i], b.omega[i]);
-        // The damping force works over the centred step dt v^n (v^n the synchronised velocity),
-        // as every force does in the leapfrog energy of energy().
-        const double h = 0.5 * dt;
-        const double vx = b.vx[i] + h * (b.fx[i] + b.dfx[i]) * b.inv_mass[i];
-        const double vy = b.vy[i] + h * (b.fy[i] + b.dfy[i]) * b.inv_mass[i];
-        const double w = b.omega[i] + h * (b.torque[i] + b.dtorque[i]) * b.inv_inertia[i];
-        b.e_local[i] -= (b.dfx[i] * vx + b.dfy[i] * vy + b.dtorque[i] * w) * dt;
+    const bool team = body_team(threads);
+#pragma omp parallel num_threads(threads) if (team)
+    {
+        const auto t = static_cast<std::size_t>(omp_thread()), nt = static_cast<std::size_t>(omp_team());
+        damp_bodies(b, n * t / nt, n * (t + 1) / nt, dt);
     }
 }
 

@@ -17,7 +17,8 @@
 //   half the margin. Bonded pairs stay in the list whatever their distance.
 // - Determinism: every body's contact forces are summed in contact order, on any thread count
 //   (contact_forces: each thread owns a contiguous range of contacts and adds directly to the
-//   bodies only it touches; the seam bodies' terms are added after the loop, in order), so the
+//   bodies it touches first; the later threads' terms of those are added after the loop, in
+//   order), so the
 //   result is bit-identical for any thread count. Energy sums are serial at record time.
 // - No heap allocation in the step loop once the buffers have grown to their working size
 //   (rebuilds reuse capacity).
@@ -214,6 +215,8 @@ private:
     void block_split(int team, std::size_t n_blocks, std::vector<std::size_t>& split);
     void balance_force_split(int team);
     bool team_probe_wants_one_thread() const;
+    // Whether the per-body loops (Verlet, damping) run on the team: as the force stage does.
+    bool body_team(int threads) const;
     void team_probe_record(bool one_thread, double wall_s);
     void build_force_owners(const std::vector<std::size_t>& split);
     struct Switched;
@@ -277,10 +280,9 @@ private:
         double busy_s = 0.0;  // [s] wall time of this thread's force loop in this step
     };
     std::vector<ForceScratch> scratch_;
-    // Per body, the force-stage thread that adds its contact forces (for the block split
-    // owner_split_; empty = not built since the contact list changed), or shared_body for a seam
-    // body.
-    static constexpr std::uint16_t shared_body = 0xffff;
+    // Per body, the force-stage thread that adds its contact forces directly, the first whose
+    // range touches it (for the block split owner_split_; empty = not built since the contact
+    // list changed); the others list theirs.
     std::vector<std::uint16_t> force_owner_;
     std::vector<std::size_t> owner_split_;
     // The force stage's split of the blocks among its threads (split_[t] .. split_[t+1] for
@@ -324,6 +326,8 @@ private:
     double wall_disp_since_build_ = 0.0;
     std::uint64_t rebuilds_ = 0;
     bool need_rebuild_ = true;
+    // The threads of the last step: a rebuild outside a step (refresh) searches on as many.
+    int search_threads_ = 1;
     bool bonds_broke_ = false;
     bool at_rest_ = false;  // force evaluation of the current configuration, no motion
 

@@ -15,6 +15,8 @@ demcal_add_test(test_core_engine SOURCES
   test_min_image.cpp
   test_pair_geometry.cpp
   test_block_forces.cpp
+  test_neighbor_grid.cpp
+  test_body_update.cpp
   LIBS demcal_core)
 demcal_add_test(test_core_analysis SOURCES
   test_paper_formulas.cpp

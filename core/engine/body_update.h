@@ -1,0 +1,29 @@
+#pragma once
+// The per-body stages of a step over a range of bodies, written so that the compiler vectorises
+// them (World::integrate and World::damping call them on each thread's range).
+//
+// Why: as plain loops with a branch per degree of freedom (fixed or free) they did not vectorise
+// (conditional stores, a byte flag beside doubles), and they were a sixth of the paper's UCS step
+// and of genesis. Here each chunk's flags are widened to doubles first (a byte array in the loop
+// makes it 32 or 64 lanes wide, and it spills), every value is computed and the kept one
+// selected, and a fixed degree of freedom stores back the value it had. The operations are the
+// scalar loop's, in its order, without fused multiply-adds (the file's flags, core/CMakeLists.txt),
+// so the bits are the same.
+
+#include <cstddef>
+
+#include "core/engine/bodies.h"
+
+namespace demcal {
+
+// The leapfrog update of bodies [i0, i1) of a non-periodic world over dt [s]: velocities of the
+// free degrees of freedom from the forces (contact + local damping), then positions and
+// rotations. Returns the largest squared displacement [m^2] of those bodies since the last
+// neighbour-list build (0 for an empty range).
+double verlet_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt);
+
+// Local damping of bodies [i0, i1) (physics.md section 2): F_loc = -alpha |F| sign(v) per free
+// degree of freedom, and the energy it takes over the centred step dt v^n.
+void damp_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt);
+
+}  // namespace demcal

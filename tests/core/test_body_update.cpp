@@ -1,0 +1,125 @@
+// verlet_bodies and damp_bodies (core/engine/body_update.h, vectorised) against the scalar loops
+// they replaced, bit for bit, over bodies with every combination of fixed degrees of freedom,
+// damped and undamped, at rest and moving, on ranges that do not start at a chunk boundary.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "core/engine/body_update.h"
+
+using namespace demcal;
+
+namespace {
+
+Bodies random_bodies(std::size_t n, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    Bodies b;
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto id = b.add(u(rng), u(rng), 1e-3 * (1.5 + u(rng)), 2500.0);
+        b.fixed[id] = static_cast<std::uint8_t>(i % 8);  // every combination of x, y, rot
+        b.local_damping[id] = (i / 8) % 3 == 0 ? 0.0 : 0.7;
+        // zero velocities and forces now and then: the sign rules of the damping
+        b.vx[id] = (i % 5 == 0) ? 0.0 : u(rng);
+        b.vy[id] = (i % 7 == 0) ? -0.0 : u(rng);
+        b.omega[id] = (i % 11 == 0) ? 0.0 : 100.0 * u(rng);
+        b.fx[id] = (i % 13 == 0) ? 0.0 : u(rng);
+        b.fy[id] = u(rng);
+        b.torque[id] = 1e-3 * u(rng);
+        b.dfx[id] = 0.3 * u(rng);
+        b.dfy[id] = 0.3 * u(rng);
+        b.dtorque[id] = 1e-4 * u(rng);
+        b.e_local[id] = (i % 2 == 0) ? 0.0 : u(rng);  // from 0, the new term's every bit shows
+        b.x_ref[id] = b.x[id] + 1e-4 * u(rng);
+        b.y_ref[id] = b.y[id] + 1e-4 * u(rng);
+        b.theta[id] = u(rng);
+    }
+    return b;
+}
+
+// The former World::integrate loop of a non-periodic world.
+double scalar_verlet(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
+    double max_d2 = 0.0;
+    for (std::size_t i = i0; i < i1; ++i) {
+        const std::uint8_t fixed = b.fixed[i];
+        if (!(fixed & dof_x)) b.vx[i] += dt * (b.fx[i] + b.dfx[i]) * b.inv_mass[i];
+        if (!(fixed & dof_y)) b.vy[i] += dt * (b.fy[i] + b.dfy[i]) * b.inv_mass[i];
+        if (!(fixed & dof_rot)) b.omega[i] += dt * (b.torque[i] + b.dtorque[i]) * b.inv_inertia[i];
+        b.x[i] += dt * b.vx[i];
+        b.y[i] += dt * b.vy[i];
+        b.theta[i] += dt * b.omega[i];
+        const double ddx = b.x[i] - b.x_ref[i];
+        const double ddy = b.y[i] - b.y_ref[i];
+        max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
+    }
+    return max_d2;
+}
+
+// The former World::damping loop.
+void scalar_damping(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
+    for (std::size_t i = i0; i < i1; ++i) {
+        const double alpha = b.local_damping[i];
+        if (alpha == 0.0) {
+            b.dfx[i] = b.dfy[i] = b.dtorque[i] = 0.0;
+            continue;
+        }
+        auto damp = [&](double f, double v) {
+            const double m = std::copysign(alpha * std::abs(f), -v);
+            return v == 0.0 ? 0.0 : m;
+        };
+        b.dfx[i] = (b.fixed[i] & dof_x) ? 0.0 : damp(b.fx[i], b.vx[i]);
+        b.dfy[i] = (b.fixed[i] & dof_y) ? 0.0 : damp(b.fy[i], b.vy[i]);
+        b.dtorque[i] = (b.fixed[i] & dof_rot) ? 0.0 : damp(b.torque[i], b.omega[i]);
+        const double h = 0.5 * dt;
+        const double vx = b.vx[i] + h * (b.fx[i] + b.dfx[i]) * b.inv_mass[i];
+        const double vy = b.vy[i] + h * (b.fy[i] + b.dfy[i]) * b.inv_mass[i];
+        const double w = b.omega[i] + h * (b.torque[i] + b.dtorque[i]) * b.inv_inertia[i];
+        b.e_local[i] -= (b.dfx[i] * vx + b.dfy[i] * vy + b.dtorque[i] * w) * dt;
+    }
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+void expect_same_bodies(const Bodies& a, const Bodies& b) {
+    EXPECT_TRUE(same_bits(a.vx, b.vx));
+    EXPECT_TRUE(same_bits(a.vy, b.vy));
+    EXPECT_TRUE(same_bits(a.omega, b.omega));
+    EXPECT_TRUE(same_bits(a.x, b.x));
+    EXPECT_TRUE(same_bits(a.y, b.y));
+    EXPECT_TRUE(same_bits(a.theta, b.theta));
+    EXPECT_TRUE(same_bits(a.dfx, b.dfx));
+    EXPECT_TRUE(same_bits(a.dfy, b.dfy));
+    EXPECT_TRUE(same_bits(a.dtorque, b.dtorque));
+    EXPECT_TRUE(same_bits(a.e_local, b.e_local));
+}
+
+}  // namespace
+
+TEST(BodyUpdate, VerletEqualsTheScalarLoopBitForBit) {
+    const double dt = 3.7e-6;
+    for (const auto& [i0, i1] : {std::pair<std::size_t, std::size_t>{0, 1000}, {37, 611}, {5, 6}, {9, 9}}) {
+        Bodies ref = random_bodies(1000, 21);
+        Bodies vec = ref;
+        const double want = scalar_verlet(ref, i0, i1, dt);
+        const double got = verlet_bodies(vec, i0, i1, dt);
+        EXPECT_EQ(std::memcmp(&want, &got, sizeof want), 0) << "range " << i0 << ".." << i1;
+        expect_same_bodies(ref, vec);
+    }
+}
+
+TEST(BodyUpdate, DampingEqualsTheScalarLoopBitForBit) {
+    const double dt = 3.7e-6;
+    for (const auto& [i0, i1] : {std::pair<std::size_t, std::size_t>{0, 1000}, {37, 611}, {5, 6}, {9, 9}}) {
+        Bodies ref = random_bodies(1000, 22);
+        Bodies vec = ref;
+        scalar_damping(ref, i0, i1, dt);
+        damp_bodies(vec, i0, i1, dt);
+        expect_same_bodies(ref, vec);
+    }
+}
