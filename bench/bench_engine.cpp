@@ -341,7 +341,7 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"all", "bonded_lattice", "relax_packing", "loose_lattice_2pct_bonded"}));
     app.add_option("repeats", repeats, "runs per case, the fastest kept")->capture_default_str()->check(CLI::Range(1, 1000));
     CLI11_PARSE(app, argc, argv);
-    demcal::use_short_omp_spin(argv);
+    demcal::use_passive_omp_wait(argv);
     if (only == "all") only.clear();
     std::printf("best of %d runs per case (slowest: the slowest of them)\n", repeats);
     std::printf("%-26s %8s %3s %4s %7s %10s %10s %10s %10s %8s %9s %5s %7s %7s\n", "scene", "disks", "thr",

@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
     app.add_option("max_disks", max_disks, "largest block [disks]")->capture_default_str()->check(CLI::Range(1, 100000000));
     app.add_option("threads", threads, "OpenMP threads")->capture_default_str()->check(CLI::Range(1, 1024));
     CLI11_PARSE(app, argc, argv);
-    use_short_omp_spin(argv);
+    use_passive_omp_wait(argv);
     std::printf("%8s %13s %8s %8s %8s %10s %9s %9s %8s\n", "disks", "box m", "wall s", "CPU s",
                 "cycles", "p-steps/s", "floaters", "porosity", "us/disk");
     std::string json =

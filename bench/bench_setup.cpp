@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
     CLI::App app{"bench_setup: set-up cost of a large custom job"};
     app.add_option("max_disks", max_disks, "largest lattice [disks]")->capture_default_str()->check(CLI::Range(1, 100000000));
     CLI11_PARSE(app, argc, argv);
-    use_short_omp_spin(argv);
+    use_passive_omp_wait(argv);
     std::printf("%8s %10s %8s %8s %8s %10s %10s %12s %12s\n", "disks", "MB of JSON", "parse s",
                 "map s", "build s", "set-up s", "us/disk", "1000 steps s", "set-up/run");
     std::string json = "{\"bench\":\"setup\",\"cases\":[";

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
     app.add_option("fidelity", f, "specimen preset")->capture_default_str()->check(CLI::IsMember({"paper", "standard", "fast"}));
     auto* seed_opt = app.add_option("seed", seed, "specimen seed (default: the preset's)");
     CLI11_PARSE(app, argc, argv);
-    use_short_omp_spin(argv);
+    use_passive_omp_wait(argv);
     const SpecimenFidelity fid = f == "fast"       ? SpecimenFidelity::fast
                                  : f == "standard" ? SpecimenFidelity::standard
                                                    : SpecimenFidelity::paper;

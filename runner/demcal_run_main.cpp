@@ -42,7 +42,7 @@ std::string read_all(std::istream& in) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    demcal::use_short_omp_spin(argv);
+    demcal::use_passive_omp_wait(argv);
     CLI::App app{"demcal-run: run one demcal job (JSON in, result JSON out)"};
     std::string input = "-";
     bool progress = false;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -51,17 +50,22 @@ struct HotState {
     bool slipping, touching;
     double pb_fn = 0.0, pb_fs = 0.0, pb_m = 0.0, e_break = 0.0;
 };
-// Below this many contacts every stage runs on one thread whatever the host asked for: the
-// threads' start and join at each parallel region (runner/omp_wait_policy.h: a short spin, then
-// sleep) and the serial stages around them (switching corrections, walls, ledger) outweigh the
-// split. The result is bit-identical either way. Measured idle on 2 cores with the short spin
-// (GOMP_SPINCOUNT=1000): the paper's UCS (1 646 disks, ~4 000 contacts) EXPERIMENT_UCS; with the
-// former passive waiting a second thread was a loss up to ~8 000 contacts (the standard wave
-// strip, 2 619 disks: 21.5 s on one thread, 28.9 s on two).
-constexpr std::size_t parallel_min = 2048;
-// The Verlet and local-damping loops do a few flops per body: they share the force stage's team
-// (and its probe's verdict) from this many bodies on.
-constexpr std::size_t parallel_min_bodies = 1024;
+// Below this many contacts the force loop runs on one thread whatever the host asked for: the
+// threads' wake-up (passive waiting, runner/omp_wait_policy.h) and the serial stages around the
+// loop (switching corrections, walls, ledger) outweigh the split; above it the stage's probe
+// (below) decides. Measured idle on 2 cores, 1 vs 2 threads with the loop parallel: the standard
+// wave strip (2 619 disks, ~6 000 contacts) 21.5 vs 28.9 s; the bonded lattice of bench_engine
+// (only the contacts the pulse opens switch) gains 1.27x at 7 500 contacts and 1.39x at 30 000;
+// the paper's UCS (1 646 disks in placement order, 3 932 contacts; issue 12) 42-49 us per force
+// stage on 2 threads against 43-47 us on one, so nothing to gain below this. The result is
+// bit-identical either way.
+constexpr std::size_t parallel_min = 8192;
+// The Verlet and local-damping loops do a few flops per body, less than a parallel region's
+// start and join for a few thousand disks (perf: a quarter of the 1 646-disk UCS step went to
+// libgomp on 2 threads); from this many bodies on they share the force stage's team and its
+// probe's verdict. (At 1 024, the 10 k lattice ran 5 % faster idle on 2 threads, but with the
+// other core busy 2 threads took 1.12-1.14x the 1-thread time against 1.03.)
+constexpr std::size_t parallel_min_bodies = 16384;
 }  // namespace
 
 double TimeFunction::value(double time) const {
@@ -582,7 +586,6 @@ inline ContactResultant advance_contact(ContactStore& s, std::size_t c, const Ge
 // Contacts per block of the force stage: the geometry of a block (pair_geometry.h, 184 B per
 // contact) stays in L1 between the two passes.
 constexpr std::size_t force_block = GeometryBlock::capacity;
-static_assert(force_block <= 256, "force_blocks indexes a block's slots with a byte");
 
 }  // namespace
 
@@ -745,46 +748,8 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
             mine.shared.push_back({body, fx, fy, tq});
         }
     };
-    // The first bodies' sums. The list is sorted by (i, j), so the contacts of body i as first
-    // body come in a run: its terms are added in a register from the sum as it stood, and
-    // stored once at the end of the run. The same additions in the same order, hence the same
-    // bits; but not a chain of loads of the value just stored (a store-forwarding round trip per
-    // term on the same address: a fifth of this loop's time in genesis). Bodies off this thread
-    // (seams) keep the list.
-    struct FirstBody {
-        std::uint32_t body = std::numeric_limits<std::uint32_t>::max();
-        bool held = false;  // body's sum is in fx, fy, tq
-        double fx = 0.0, fy = 0.0, tq = 0.0;
-    } first;
-    auto flush_first = [&] {
-        if (!first.held) return;
-        sums.fx[first.body] = first.fx;
-        sums.fy[first.body] = first.fy;
-        sums.torque[first.body] = first.tq;
-        first.held = false;
-    };
-    auto add_first = [&](std::uint32_t body, double fx, double fy, double tq) {
-        if (body != first.body) {
-            flush_first();
-            first.body = body;
-            if (!owned || owner[body] == me) {
-                first.held = true;
-                first.fx = sums.fx[body];
-                first.fy = sums.fy[body];
-                first.tq = sums.torque[body];
-            }
-        }
-        if (first.held) {
-            first.fx += fx;
-            first.fy += fy;
-            first.tq += tq;
-        } else {
-            mine.shared.push_back({body, fx, fy, tq});
-        }
-    };
     GeometryBlock geo;
     ForceBlock law;
-    std::uint8_t busy[force_block];  // the block's slots that are not open, in slot order
     for (std::size_t blk = blk0; blk < blk1; ++blk) {
         const std::size_t c0 = blk * force_block, c1 = std::min(nc, c0 + force_block);
         if (periodic) {
@@ -794,19 +759,11 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
             gather_block_geometry(b, keys, c0, c1 - c0, dt, at_rest_, bond_stiffness, geo);
         }
         block_forces(geo, ContactArrays::of(store, c0), law, c1 - c0, dt, block_model);
-        // Open slots (a loose packing's candidates, half of them in genesis) add nothing; a
-        // branch per slot on them was mispredicted in mixed blocks, so they are dropped first
-        // without one.
-        std::size_t n_busy = 0;
-        for (std::size_t k = 0; k < c1 - c0; ++k) {
-            busy[n_busy] = static_cast<std::uint8_t>(k);
-            n_busy += law.pass[k] != ForceBlock::open ? 1 : 0;
-        }
-        for (std::size_t m = 0; m < n_busy; ++m) {
-            const std::size_t k = busy[m];
-            const std::size_t c = c0 + k;
+        for (std::size_t c = c0; c < c1; ++c) {
+            const std::size_t k = c - c0;
+            if (law.pass[k] == ForceBlock::open) continue;
             if (law.pass[k] == ForceBlock::steady) {
-                add_first(key_first(keys[c]), -law.fx[k], -law.fy[k], law.ti[k]);
+                add(key_first(keys[c]), -law.fx[k], -law.fy[k], law.ti[k]);
                 add(key_second(keys[c]), law.fx[k], law.fy[k], law.tj[k]);
                 continue;
             }
@@ -828,12 +785,11 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
             const Vec2 r1{geo.r1x[k], geo.r1y[k]};
             const Vec2 r2 = r1 - Vec2{geo.dx[k], geo.dy[k]};  // x_c - x_j
             const Vec2 f2 = n * r.fn + tangent * r.fs;
-            add_first(key_first(keys[c]), -f2.x, -f2.y, -r1.cross(f2) - r.moment);
+            add(key_first(keys[c]), -f2.x, -f2.y, -r1.cross(f2) - r.moment);
             add(key_second(keys[c]), f2.x, f2.y, r2.cross(f2) + r.moment);
             if (r.broke) ++mine.broke;
         }
     }
-    flush_first();
 }
 
 void World::join_force_stage() {
