@@ -603,10 +603,11 @@ void World::contact_forces(int threads) {
     // blocks; a body's owner is the first thread whose range touches it, and it adds its terms
     // to the sum directly (they come first in contact order); the other threads that touch it
     // (a seam body) append theirs to their lists, which are added after the loop in thread order,
-    // which is contact order. (When every seam body's terms all went to the lists, a specimen
+    // which is contact order. (When all of a seam body's terms went to the lists, a specimen
     // numbered in placement order, where most bodies are seam bodies, ran its force stage slower
-    // on 2 threads than on one: 59 against 49 us per stage for the paper's UCS.) A contact that carries no force adds nothing:
-    // a sum that starts at +0 is never -0, so a +-0 term would not change it. (The former
+    // on 2 threads than on one: 59 against 49 us per stage for the paper's UCS, 34 us after, both
+    // with a short OpenMP spin.) A contact that carries no force adds nothing: a sum that starts
+    // at +0 is never -0, so a +-0 term would not change it. (The former
     // per-contact slots and the CSR gather over them cost 36 B per contact, written and read
     // back every step.)
     const std::size_t n_blocks = (contacts_.size() + force_block - 1) / force_block;

@@ -18,8 +18,8 @@
 // - Determinism: every body's contact forces are summed in contact order, on any thread count
 //   (contact_forces: each thread owns a contiguous range of contacts and adds directly to the
 //   bodies it touches first; the later threads' terms of those are added after the loop, in
-//   order), so the
-//   result is bit-identical for any thread count. Energy sums are serial at record time.
+//   order), so the result is bit-identical for any thread count. Energy sums are serial at
+//   record time.
 // - No heap allocation in the step loop once the buffers have grown to their working size
 //   (rebuilds reuse capacity).
 // - Rejected: per-thread force buffers summed at the end (a summation order that depends on the
