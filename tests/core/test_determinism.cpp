@@ -96,6 +96,28 @@ TEST(Determinism, LargeModelUsesEveryParallelLoopAndStaysBitIdentical) {
     EXPECT_GT(a.energy().local_damping, 0.0);
 }
 
+TEST(Determinism, LargeLoosePackingRebuildsOnTwoThreadsBitIdentically) {
+    // 17 000 unbonded disks pushed apart by their overlaps and random velocities: the contact
+    // list is rebuilt as they move, and above 16 384 bodies the neighbour search of each
+    // rebuild runs on both threads (NeighborGrid::find_pairs). The same bits as one thread.
+    auto run = [](int threads) {
+        CustomDef d = bonded_lattice(130, 130, 1e-3, 2e-3, 2.0, 11);
+        d.model.kind = ContactModelKind::linear;
+        d.bonds = BondMode::none;
+        World w = build_world(d);
+        RunContext ctx;
+        ctx.threads = threads;
+        w.run(400, ctx);
+        return w;
+    };
+    const World a = run(1);
+    const World b = run(2);
+    ASSERT_GT(a.bodies().size(), 16384u);
+    EXPECT_GE(a.rebuild_count(), 3u);  // rebuilt during the run, not only at the start
+    EXPECT_EQ(b.rebuild_count(), a.rebuild_count());
+    EXPECT_EQ(state_hash(a), state_hash(b));
+}
+
 TEST(Determinism, RandomBodyNumberingSplitsAcrossThreadsBitIdentically) {
     // Bodies numbered at random (as genesis numbers a specimen below 16 384 disks): most bodies
     // have contacts in both threads' ranges of the force loop, so their terms go through the
