@@ -78,31 +78,47 @@ void bin_bodies(const Bodies& b, const GridShape& g, std::vector<std::uint32_t>&
 void sweep_bodies(const Bodies& b, const GridShape& g, double margin, const std::vector<std::uint32_t>& cell_of,
                   const std::vector<std::uint32_t>& start, const std::vector<std::uint32_t>& sorted,
                   std::size_t i0, std::size_t i1, std::vector<std::uint64_t>& pairs) {
-    const auto nx = static_cast<long>(g.nx), ny = static_cast<long>(g.ny);
-    const bool repeats = g.periodic && g.nx < 3;
+    const std::size_t nx = g.nx, ny = g.ny;
+    const auto nx32 = static_cast<std::uint32_t>(nx);
+    const bool repeats = g.periodic && nx < 3;
+    // the bodies j > i among sorted[e0, e1) within margin of i
+    auto scan = [&](std::uint32_t i, std::uint32_t e0, std::uint32_t e1) {
+        const double xi = b.x[i], yi = b.y[i], ri = b.radius[i];
+        for (std::uint32_t e = e0; e < e1; ++e) {
+            const std::uint32_t j = sorted[e];
+            if (j <= i) continue;
+            double dx = b.x[j] - xi;
+            if (g.periodic) dx = min_image(dx, g.period);
+            const double dy = b.y[j] - yi;
+            const double reach = ri + b.radius[j] + margin;
+            if (dx * dx + dy * dy < reach * reach) pairs.push_back(pair_key(i, j));
+        }
+    };
     for (std::size_t ii = i0; ii < i1; ++ii) {
         const auto i = static_cast<std::uint32_t>(ii);
-        const long cx = static_cast<long>(cell_of[i] % g.nx), cy = static_cast<long>(cell_of[i] / g.nx);
+        const std::uint32_t cy = cell_of[i] / nx32, cx = cell_of[i] - cy * nx32;
         const std::size_t first = pairs.size();
-        for (long ncy = std::max(0L, cy - 1); ncy <= std::min(ny - 1, cy + 1); ++ncy) {
-            for (long ox = -1; ox <= 1; ++ox) {
-                long ncx = cx + ox;
-                if (g.periodic) ncx = (ncx + nx) % nx;
-                else if (ncx < 0 || ncx >= nx) continue;
-                const auto nc = static_cast<std::size_t>(ncy * nx + ncx);
-                for (std::uint32_t e = start[nc]; e < start[nc + 1]; ++e) {
-                    const std::uint32_t j = sorted[e];
-                    if (j <= i) continue;
-                    double dx = b.x[j] - b.x[i];
-                    if (g.periodic) dx = min_image(dx, g.period);
-                    const double dy = b.y[j] - b.y[i];
-                    const double reach = b.radius[i] + b.radius[j] + margin;
-                    if (dx * dx + dy * dy < reach * reach) pairs.push_back(pair_key(i, j));
+        for (std::size_t ncy = cy > 0 ? cy - 1 : 0; ncy <= std::min<std::size_t>(ny - 1, cy + 1); ++ncy) {
+            const std::size_t row = ncy * nx;
+            if (!g.periodic) {
+                // the row's (up to) three cells are adjacent in `sorted`: one range
+                const std::size_t lo = cx > 0 ? cx - 1 : 0, hi = std::min<std::size_t>(nx - 1, cx + 1);
+                scan(i, start[row + lo], start[row + hi + 1]);
+            } else {
+                for (std::size_t k = 0; k < 3; ++k) {
+                    const std::size_t ncx = (cx + nx + k - 1) % nx;
+                    scan(i, start[row + ncx], start[row + ncx + 1]);
                 }
             }
         }
+        // a body's few pairs: an insertion sort (std::sort's set-up cost more than the sort)
+        for (std::size_t a = first + 1; a < pairs.size(); ++a) {
+            const std::uint64_t v = pairs[a];
+            std::size_t k = a;
+            for (; k > first && pairs[k - 1] > v; --k) pairs[k] = pairs[k - 1];
+            pairs[k] = v;
+        }
         const auto begin = pairs.begin() + static_cast<std::ptrdiff_t>(first);
-        std::sort(begin, pairs.end());
         if (repeats) pairs.erase(std::unique(begin, pairs.end()), pairs.end());
     }
 }
