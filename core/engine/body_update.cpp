@@ -37,9 +37,9 @@ double verlet_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
     double* __restrict x = b.x.data();
     double* __restrict y = b.y.data();
     double* __restrict theta = b.theta.data();
-    const double* __restrict fx = b.fx.data();
-    const double* __restrict fy = b.fy.data();
-    const double* __restrict tq = b.torque.data();
+    double* __restrict fx = b.fx.data();
+    double* __restrict fy = b.fy.data();
+    double* __restrict tq = b.torque.data();
     const double* __restrict dfx = b.dfx.data();
     const double* __restrict dfy = b.dfy.data();
     const double* __restrict dtq = b.dtorque.data();
@@ -58,6 +58,9 @@ double verlet_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
             const double ux = vx[i] + dt * (fx[i] + dfx[i]) * inv_mass[i];
             const double uy = vy[i] + dt * (fy[i] + dfy[i]) * inv_mass[i];
             const double uw = omega[i] + dt * (tq[i] + dtq[i]) * inv_inertia[i];
+            fx[i] = 0.0;  // the next force stage's sums start here (World::prepare_force_stage)
+            fy[i] = 0.0;
+            tq[i] = 0.0;
             const double nvx = free.x[k] != 0.0 ? ux : vx[i];
             const double nvy = free.y[k] != 0.0 ? uy : vy[i];
             const double nw = free.rot[k] != 0.0 ? uw : omega[i];

@@ -5,6 +5,10 @@
 #include <cmath>
 #include <numbers>
 
+#ifdef DEMCAL_HAVE_OPENMP
+#include <omp.h>
+#endif
+
 namespace demcal {
 
 ModelConstants ModelConstants::of(const ContactModelDef& m) {
@@ -104,6 +108,26 @@ void ContactStore::set(std::size_t k, const ContactConfig& cfg, const ContactSta
     pb_fs[k] = has_bond ? st.pb_fs : 0.0;
     pb_m[k] = has_bond ? st.pb_m : 0.0;
     e_break[k] = has_bond ? st.e_break : 0.0;
+}
+
+void ContactStore::move_entries(const std::vector<EntryMove>& moves, int threads) {
+    // A merge that inserts a new pair moves every entry after it, in each of the 22 arrays: at a
+    // 31 400-disk genesis's rebuilds (every 10 to 50 cycles) that was 2 % of its main thread.
+    // The arrays are independent, so thread t takes every nt-th of them.
+    constexpr std::size_t parallel_min_moves = 4096;
+    const int team = moves.size() >= parallel_min_moves ? threads : 1;
+#pragma omp parallel num_threads(team) if (team > 1)
+    {
+#ifdef DEMCAL_HAVE_OPENMP
+        const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+#else
+        const int t = 0, nt = 1;
+#endif
+        int a = 0;
+        for_each_array([&](auto& v) {
+            if (a++ % nt == t) apply_moves(v, moves);
+        });
+    }
 }
 
 void ContactStore::init_entry(std::size_t k, std::uint64_t pair, const ContactConfig& cfg) {

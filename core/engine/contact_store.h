@@ -60,7 +60,7 @@ struct PairList {
     void clear() { key.clear(); config.clear(); state.clear(); }
     // list maintenance (World's merge of neighbour candidates)
     bool bonded(std::size_t k) const { return state[k].bond == BondState::bonded; }
-    void move_entries(const std::vector<EntryMove>& moves) {
+    void move_entries(const std::vector<EntryMove>& moves, int /*threads: a wall list is short*/ = 1) {
         apply_moves(key, moves);
         apply_moves(config, moves);
         apply_moves(state, moves);
@@ -135,9 +135,9 @@ public:
 
     // list maintenance (World's merge of neighbour candidates)
     bool bonded(std::size_t k) const { return bond[k] == BondState::bonded; }
-    void move_entries(const std::vector<EntryMove>& moves) {
-        for_each_array([&](auto& v) { apply_moves(v, moves); });
-    }
+    // The moves on every array; on `threads` threads (each its share of the arrays: the same
+    // moves on each) when there are many of them.
+    void move_entries(const std::vector<EntryMove>& moves, int threads = 1);
     void resize(std::size_t n) { for_each_array([&](auto& v) { v.resize(n); }); }
     // A blank entry at position k (the ones after it move up by one): fill it with init_entry.
     void insert_entry(std::size_t k) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <numbers>
 #include <sstream>
 
@@ -130,6 +132,7 @@ void World::refresh() {
     force_driver_prev_.assign(2 * driven, 0.0);
     absorber_prev_.assign(2 * absorbers_.size(), 0.0);
     contacts_.model = ModelConstants::of(settings_.model);
+    force_sums_cleared_ = false;  // a caller may have set forces since the last step
     rebuild();
     if (steps_ == 0) evaluate_at_rest();
 }
@@ -214,7 +217,7 @@ void World::merge_candidates(List& list, bool keep_bonded, Mix&& mix) {
             ++c;
         }
     }
-    list.move_entries(moves);  // ascending: each source is read before it is overwritten
+    list.move_entries(moves, search_threads_);  // ascending: each source is read before it is overwritten
     moves.clear();
     const std::size_t total = w + fresh_.size();
     list.resize(total);
@@ -232,7 +235,7 @@ void World::merge_candidates(List& list, bool keep_bonded, Mix&& mix) {
     }
     // descending: each source is read before it is overwritten; no move reads a slot a new
     // entry takes (those lie above every later source)
-    list.move_entries(moves);
+    list.move_entries(moves, search_threads_);
     for (const EntryMove& e : inits) list.init_entry(e.to, fresh_[e.from], mix(fresh_[e.from]));
     // The new keys are few after the first build: its capacity (a key per contact) is released.
     fresh_.clear();
@@ -333,53 +336,84 @@ void World::compute_timestep() {
     // (tests/core/test_switching.cpp checks this against the pair's exact modes.)
     // The per-body sums are scratch of this call (not members: they were 72 B per disk held for
     // a computation that runs only at rebuilds and bond breaks).
+    //
+    // On a large world (a rebuild's team, as the neighbour search's) each thread takes a range of
+    // bodies: it runs through every contact in order and adds the terms of its own bodies, so a
+    // body's sums are the same fold in contact order as on one thread, and the minimum is
+    // order-free: the same bits. (Serial, this was 4 % of the main thread of a 31 400-disk
+    // genesis, which rebuilds every 10 to 50 cycles.)
     const Bodies& b = bodies_;
     const std::size_t n = b.size();
-    std::vector<double> kn_sum(n), ks_sum(n), krot_sum(n);  // dashpot-inflated (PFC)
-    std::vector<double> kn_raw(n), ks_raw(n), krot_raw(n);  // plain stiffness sums
-    std::vector<double> cn_sum(n), cs_sum(n), crot_sum(n);  // dashpot coefficient sums
-    auto add = [&](std::uint32_t i, const ContactConfig& cfg) {
-        const double r2 = b.radius[i] * b.radius[i];
-        kn_sum[i] += cfg.dt_kn;
-        ks_sum[i] += cfg.dt_ks;
-        krot_sum[i] += cfg.pb_kn_inertia + cfg.dt_ks * r2;
-        kn_raw[i] += cfg.kn + cfg.pb_kn_area;
-        ks_raw[i] += cfg.ks + cfg.pb_ks_area;
-        krot_raw[i] += cfg.pb_kn_inertia + (cfg.ks + cfg.pb_ks_area) * r2;
-        cn_sum[i] += cfg.cn;
-        cs_sum[i] += cfg.cs;
-        crot_sum[i] += cfg.cs * r2;
+    struct Sums {
+        double kn, ks, krot;           // dashpot-inflated (PFC)
+        double kn_raw, ks_raw, krot_raw;  // plain stiffness sums
+        double cn, cs, crot;           // dashpot coefficient sums
     };
-    for (std::size_t c = 0; c < contacts_.size(); ++c) {
-        const ContactConfig cfg = contacts_.config(c, bodies_.radius);
-        add(key_first(contacts_.key[c]), cfg);
-        add(key_second(contacts_.key[c]), cfg);
-    }
-    for (std::size_t c = 0; c < wall_contacts_.size(); ++c)
-        add(key_first(wall_contacts_.key[c]), wall_contacts_.config[c]);
-
+    // default-initialised (not zeroed here): each thread zeroes its own range
+    const std::unique_ptr<Sums[]> sums(new Sums[n]);
+    auto add = [&](std::uint32_t i, const ContactConfig& cfg) {
+        Sums& s = sums[i];
+        const double r2 = b.radius[i] * b.radius[i];
+        s.kn += cfg.dt_kn;
+        s.ks += cfg.dt_ks;
+        s.krot += cfg.pb_kn_inertia + cfg.dt_ks * r2;
+        s.kn_raw += cfg.kn + cfg.pb_kn_area;
+        s.ks_raw += cfg.ks + cfg.pb_ks_area;
+        s.krot_raw += cfg.pb_kn_inertia + (cfg.ks + cfg.pb_ks_area) * r2;
+        s.cn += cfg.cn;
+        s.cs += cfg.cs;
+        s.crot += cfg.cs * r2;
+    };
     auto oscillator_limit = [](double mass, double k, double c) {
         if (k <= 0.0) return std::numeric_limits<double>::infinity();
         const double omega = std::sqrt(2.0 * k / mass);
         const double zeta = std::sqrt(2.0) * c / (2.0 * std::sqrt(mass * k));
         return 2.0 / omega * dashpot_timestep_factor(zeta);
     };
-    double dt_min = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < n; ++i) {
-        if (b.fixed[i] == dof_all || b.inv_mass[i] == 0.0) continue;
-        // A body with no candidate contacts yet still gets the limit of one contact with a disk
-        // of its own size, so that a contact forming later cannot make the step unstable.
-        const ContactConfig self =
-            mix_ball_ball(settings_.model, b.radius[i], b.radius[i], b.mass[i], b.mass[i]);
-        const double r2 = b.radius[i] * b.radius[i];
-        const double ktran = std::max({kn_sum[i], ks_sum[i], self.dt_kn, self.dt_ks});
-        const double krot = std::max(krot_sum[i], self.dt_ks * r2);
-        dt_min = std::min(dt_min, std::sqrt(b.mass[i] / ktran));
-        dt_min = std::min(dt_min, std::sqrt(b.inertia[i] / krot));
-        dt_min = std::min(dt_min, oscillator_limit(b.mass[i], kn_raw[i], cn_sum[i]));
-        dt_min = std::min(dt_min, oscillator_limit(b.mass[i], ks_raw[i], cs_sum[i]));
-        dt_min = std::min(dt_min, oscillator_limit(b.inertia[i], krot_raw[i], crot_sum[i]));
+    // bodies [lo, hi): their sums, then the smallest of their limits
+    auto range_limit = [&](std::uint32_t lo, std::uint32_t hi) {
+        for (std::uint32_t i = lo; i < hi; ++i) sums[i] = Sums{};
+        for (std::size_t c = 0; c < contacts_.size(); ++c) {
+            const std::uint32_t i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
+            const bool own_i = i >= lo && i < hi, own_j = j >= lo && j < hi;
+            if (!own_i && !own_j) continue;
+            const ContactConfig cfg = contacts_.config(c, bodies_.radius);
+            if (own_i) add(i, cfg);
+            if (own_j) add(j, cfg);
+        }
+        for (std::size_t c = 0; c < wall_contacts_.size(); ++c) {
+            const std::uint32_t i = key_first(wall_contacts_.key[c]);
+            if (i >= lo && i < hi) add(i, wall_contacts_.config[c]);
+        }
+        double dt_min = std::numeric_limits<double>::infinity();
+        for (std::uint32_t i = lo; i < hi; ++i) {
+            if (b.fixed[i] == dof_all || b.inv_mass[i] == 0.0) continue;
+            const Sums& s = sums[i];
+            // A body with no candidate contacts yet still gets the limit of one contact with a
+            // disk of its own size, so that a contact forming later cannot make the step unstable.
+            const ContactConfig self =
+                mix_ball_ball(settings_.model, b.radius[i], b.radius[i], b.mass[i], b.mass[i]);
+            const double r2 = b.radius[i] * b.radius[i];
+            const double ktran = std::max({s.kn, s.ks, self.dt_kn, self.dt_ks});
+            const double krot = std::max(s.krot, self.dt_ks * r2);
+            dt_min = std::min(dt_min, std::sqrt(b.mass[i] / ktran));
+            dt_min = std::min(dt_min, std::sqrt(b.inertia[i] / krot));
+            dt_min = std::min(dt_min, oscillator_limit(b.mass[i], s.kn_raw, s.cn));
+            dt_min = std::min(dt_min, oscillator_limit(b.mass[i], s.ks_raw, s.cs));
+            dt_min = std::min(dt_min, oscillator_limit(b.inertia[i], s.krot_raw, s.crot));
+        }
+        return dt_min;
+    };
+    const int team = search_threads_ > 1 && n >= NeighborGrid::parallel_search_min ? search_threads_ : 1;
+    std::vector<double> limit(static_cast<std::size_t>(team), std::numeric_limits<double>::infinity());
+#pragma omp parallel num_threads(team) if (team > 1)
+    {
+        const auto t = static_cast<std::size_t>(omp_thread()), nt = static_cast<std::size_t>(omp_team());
+        // a smaller team than asked leaves the other entries at +inf
+        limit[t] = range_limit(static_cast<std::uint32_t>(n * t / nt), static_cast<std::uint32_t>(n * (t + 1) / nt));
     }
+    double dt_min = std::numeric_limits<double>::infinity();
+    for (const double l : limit) dt_min = std::min(dt_min, l);
     dt_critical_ = std::isfinite(dt_min) ? dt_min : 1.0;
     dt_ = settings_.timestep ? *settings_.timestep : settings_.timestep_safety * dt_critical_;
 }
@@ -515,6 +549,7 @@ void World::integrate(int threads) {
             if (!(fixed & dof_x)) b.vx[i] += dt * (b.fx[i] + b.dfx[i]) * b.inv_mass[i];
             if (!(fixed & dof_y)) b.vy[i] += dt * (b.fy[i] + b.dfy[i]) * b.inv_mass[i];
             if (!(fixed & dof_rot)) b.omega[i] += dt * (b.torque[i] + b.dtorque[i]) * b.inv_inertia[i];
+            b.fx[i] = b.fy[i] = b.torque[i] = 0.0;  // as verlet_bodies: the next stage sums from +0
             b.x[i] += dt * b.vx[i];
             b.y[i] += dt * b.vy[i];
             b.theta[i] += dt * b.omega[i];
@@ -525,6 +560,7 @@ void World::integrate(int threads) {
         }
     }
     max_disp_since_build_ = std::sqrt(max_d2);
+    force_sums_cleared_ = true;
     double wall_step = 0.0;
     for (const auto& w : walls_) wall_step = std::max(wall_step, w.velocity.norm() * dt);
     wall_disp_since_build_ += wall_step;
@@ -710,11 +746,16 @@ void World::prepare_force_stage(int team_asked, std::size_t n_blocks) {
         s.broke = 0;
         s.busy_s = 0.0;
     }
-    // The sums start at +0 (serial: a memset, cheaper than a barrier); the owners are built for
-    // the team asked for, before the region, so that the loop starts without a barrier.
-    std::fill(bodies_.fx.begin(), bodies_.fx.end(), 0.0);
-    std::fill(bodies_.fy.begin(), bodies_.fy.end(), 0.0);
-    std::fill(bodies_.torque.begin(), bodies_.torque.end(), 0.0);
+    // The sums start at +0: integrate() left them so, each thread its range, in the step; any
+    // other force evaluation (at rest, no step before it) clears them here (serial: a memset,
+    // cheaper than a barrier). The owners are built for the team asked for, before the region,
+    // so that the loop starts without a barrier.
+    if (!force_sums_cleared_) {
+        std::fill(bodies_.fx.begin(), bodies_.fx.end(), 0.0);
+        std::fill(bodies_.fy.begin(), bodies_.fy.end(), 0.0);
+        std::fill(bodies_.torque.begin(), bodies_.torque.end(), 0.0);
+    }
+    force_sums_cleared_ = false;
     if (team_asked > 1) {
         block_split(team_asked, n_blocks, split_);
         if (split_ != owner_split_ || force_owner_.size() != bodies_.size()) build_force_owners(split_);
@@ -989,9 +1030,13 @@ void World::boundary_forces() {
         ContactState& st = wall_contacts_.state[c];
         const Vec2 p{b.x[i], b.y[i]};
         const Vec2 d = closest_on_segment(p, w.p0, w.p1) - p;  // from the ball to the wall
-        const double dist = d.norm();
+        // An open candidate beyond its radius by a relative 1e-9 (far more than the rounding of
+        // either side) is open by the exact test too: skip the hypot (as rebuild's prefilter).
+        const double reach = b.radius[i] * (1.0 + 1e-9);
+        const bool surely_open = !st.touching && d.x * d.x + d.y * d.y > reach * reach;
+        const double dist = surely_open ? 0.0 : d.norm();
         const double gap = dist - b.radius[i];
-        if (gap > 0.0 && !st.touching) {
+        if (surely_open || (gap > 0.0 && !st.touching)) {
             st.fn = st.fs = st.fdn = st.fds = 0.0;
             st.slipping = false;
             continue;

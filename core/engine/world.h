@@ -330,6 +330,8 @@ private:
     bool need_rebuild_ = true;
     // The threads of the last step: a rebuild outside a step (refresh) searches on as many.
     int search_threads_ = 1;
+    // integrate() cleared the force sums for this step's force stage (prepare_force_stage)
+    bool force_sums_cleared_ = false;
     bool bonds_broke_ = false;
     bool at_rest_ = false;  // force evaluation of the current configuration, no motion
 

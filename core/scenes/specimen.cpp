@@ -350,8 +350,7 @@ std::vector<double> Genesis::tile_stresses(const Tiles& t) const {
     const ContactStore& c = world_.contacts();
     const Bodies& b = world_.bodies();
     for (std::size_t k = 0; k < c.size(); ++k) {
-        const ContactState& st = c.state(k);
-        const double fn = st.fn + st.fdn + st.pb_fn;
+        const double fn = c.fn[k] + c.fdn[k] + c.pb_fn[k];  // the arrays: state(k) copies all 15
         if (fn == 0.0) continue;
         const auto i = key_first(c.key[k]), j = key_second(c.key[k]);
         const Vec2 l = world_.separation(i, j);

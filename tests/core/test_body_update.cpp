@@ -54,6 +54,7 @@ double scalar_verlet(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
         b.theta[i] += dt * b.omega[i];
         const double ddx = b.x[i] - b.x_ref[i];
         const double ddy = b.y[i] - b.y_ref[i];
+        b.fx[i] = b.fy[i] = b.torque[i] = 0.0;  // used: the next stage sums from +0
         max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
     }
     return max_d2;
@@ -93,6 +94,9 @@ void expect_same_bodies(const Bodies& a, const Bodies& b) {
     EXPECT_TRUE(same_bits(a.x, b.x));
     EXPECT_TRUE(same_bits(a.y, b.y));
     EXPECT_TRUE(same_bits(a.theta, b.theta));
+    EXPECT_TRUE(same_bits(a.fx, b.fx));
+    EXPECT_TRUE(same_bits(a.fy, b.fy));
+    EXPECT_TRUE(same_bits(a.torque, b.torque));
     EXPECT_TRUE(same_bits(a.dfx, b.dfx));
     EXPECT_TRUE(same_bits(a.dfy, b.dfy));
     EXPECT_TRUE(same_bits(a.dtorque, b.dtorque));
