@@ -317,6 +317,53 @@ void World::rebuild() {
     compute_timestep();
 }
 
+namespace {
+
+// One body's sums over its contacts, for compute_timestep's two estimates.
+struct StiffnessSums {
+    double kn, ks, krot;              // dashpot-inflated (PFC)
+    double kn_raw, ks_raw, krot_raw;  // plain stiffness sums
+    double cn, cs, crot;              // dashpot coefficient sums
+    // one contact's terms; r2: the body's radius squared
+    void add(const ContactConfig& cfg, double r2) {
+        kn += cfg.dt_kn;
+        ks += cfg.dt_ks;
+        krot += cfg.pb_kn_inertia + cfg.dt_ks * r2;
+        kn_raw += cfg.kn + cfg.pb_kn_area;
+        ks_raw += cfg.ks + cfg.pb_ks_area;
+        krot_raw += cfg.pb_kn_inertia + (cfg.ks + cfg.pb_ks_area) * r2;
+        cn += cfg.cn;
+        cs += cfg.cs;
+        crot += cfg.cs * r2;
+    }
+};
+
+// Estimate (2): the damped oscillator of inertia `mass`, stiffness k and dashpot c.
+double oscillator_limit(double mass, double k, double c) {
+    if (k <= 0.0) return std::numeric_limits<double>::infinity();
+    const double omega = std::sqrt(2.0 * k / mass);
+    const double zeta = std::sqrt(2.0) * c / (2.0 * std::sqrt(mass * k));
+    return 2.0 / omega * dashpot_timestep_factor(zeta);
+}
+
+// The smaller of body i's estimates (1) and (2), from its sums.
+double body_timestep_limit(const StiffnessSums& s, const ContactModelDef& model, const Bodies& b, std::uint32_t i) {
+    // A body with no candidate contacts yet still gets the limit of one contact with a disk of
+    // its own size, so that a contact forming later cannot make the step unstable.
+    const ContactConfig self = mix_ball_ball(model, b.radius[i], b.radius[i], b.mass[i], b.mass[i]);
+    const double r2 = b.radius[i] * b.radius[i];
+    const double ktran = std::max({s.kn, s.ks, self.dt_kn, self.dt_ks});
+    const double krot = std::max(s.krot, self.dt_ks * r2);
+    double dt_min = std::numeric_limits<double>::infinity();  // a NaN limit is skipped, as by std::min
+    dt_min = std::min(dt_min, std::sqrt(b.mass[i] / ktran));
+    dt_min = std::min(dt_min, std::sqrt(b.inertia[i] / krot));
+    dt_min = std::min(dt_min, oscillator_limit(b.mass[i], s.kn_raw, s.cn));
+    dt_min = std::min(dt_min, oscillator_limit(b.mass[i], s.ks_raw, s.cs));
+    return std::min(dt_min, oscillator_limit(b.inertia[i], s.krot_raw, s.crot));
+}
+
+}  // namespace
+
 void World::compute_timestep() {
     // Two estimates per body, the smaller wins:
     //  (1) PFC's: dt_i = sqrt(m / sum k_eff) with every contact's stiffness inflated by its own
@@ -344,35 +391,12 @@ void World::compute_timestep() {
     // genesis, which rebuilds every 10 to 50 cycles.)
     const Bodies& b = bodies_;
     const std::size_t n = b.size();
-    struct Sums {
-        double kn, ks, krot;           // dashpot-inflated (PFC)
-        double kn_raw, ks_raw, krot_raw;  // plain stiffness sums
-        double cn, cs, crot;           // dashpot coefficient sums
-    };
     // default-initialised (not zeroed here): each thread zeroes its own range
-    const std::unique_ptr<Sums[]> sums(new Sums[n]);
-    auto add = [&](std::uint32_t i, const ContactConfig& cfg) {
-        Sums& s = sums[i];
-        const double r2 = b.radius[i] * b.radius[i];
-        s.kn += cfg.dt_kn;
-        s.ks += cfg.dt_ks;
-        s.krot += cfg.pb_kn_inertia + cfg.dt_ks * r2;
-        s.kn_raw += cfg.kn + cfg.pb_kn_area;
-        s.ks_raw += cfg.ks + cfg.pb_ks_area;
-        s.krot_raw += cfg.pb_kn_inertia + (cfg.ks + cfg.pb_ks_area) * r2;
-        s.cn += cfg.cn;
-        s.cs += cfg.cs;
-        s.crot += cfg.cs * r2;
-    };
-    auto oscillator_limit = [](double mass, double k, double c) {
-        if (k <= 0.0) return std::numeric_limits<double>::infinity();
-        const double omega = std::sqrt(2.0 * k / mass);
-        const double zeta = std::sqrt(2.0) * c / (2.0 * std::sqrt(mass * k));
-        return 2.0 / omega * dashpot_timestep_factor(zeta);
-    };
-    // bodies [lo, hi): their sums, then the smallest of their limits
+    const std::unique_ptr<StiffnessSums[]> sums(new StiffnessSums[n]);
+    // bodies [lo, hi): their sums in contact order, then the smallest of their limits
     auto range_limit = [&](std::uint32_t lo, std::uint32_t hi) {
-        for (std::uint32_t i = lo; i < hi; ++i) sums[i] = Sums{};
+        auto add = [&](std::uint32_t i, const ContactConfig& cfg) { sums[i].add(cfg, b.radius[i] * b.radius[i]); };
+        for (std::uint32_t i = lo; i < hi; ++i) sums[i] = StiffnessSums{};
         for (std::size_t c = 0; c < contacts_.size(); ++c) {
             const std::uint32_t i = key_first(contacts_.key[c]), j = key_second(contacts_.key[c]);
             const bool own_i = i >= lo && i < hi, own_j = j >= lo && j < hi;
@@ -388,19 +412,7 @@ void World::compute_timestep() {
         double dt_min = std::numeric_limits<double>::infinity();
         for (std::uint32_t i = lo; i < hi; ++i) {
             if (b.fixed[i] == dof_all || b.inv_mass[i] == 0.0) continue;
-            const Sums& s = sums[i];
-            // A body with no candidate contacts yet still gets the limit of one contact with a
-            // disk of its own size, so that a contact forming later cannot make the step unstable.
-            const ContactConfig self =
-                mix_ball_ball(settings_.model, b.radius[i], b.radius[i], b.mass[i], b.mass[i]);
-            const double r2 = b.radius[i] * b.radius[i];
-            const double ktran = std::max({s.kn, s.ks, self.dt_kn, self.dt_ks});
-            const double krot = std::max(s.krot, self.dt_ks * r2);
-            dt_min = std::min(dt_min, std::sqrt(b.mass[i] / ktran));
-            dt_min = std::min(dt_min, std::sqrt(b.inertia[i] / krot));
-            dt_min = std::min(dt_min, oscillator_limit(b.mass[i], s.kn_raw, s.cn));
-            dt_min = std::min(dt_min, oscillator_limit(b.mass[i], s.ks_raw, s.cs));
-            dt_min = std::min(dt_min, oscillator_limit(b.inertia[i], s.krot_raw, s.crot));
+            dt_min = std::min(dt_min, body_timestep_limit(sums[i], settings_.model, b, i));
         }
         return dt_min;
     };

@@ -51,6 +51,17 @@ World run_small(int threads) {
     return w;
 }
 
+// The world of d after `steps` steps on `threads` threads; prepare(w) runs before the steps.
+template <class Prepare>
+World run_world(const CustomDef& d, int threads, std::uint64_t steps, Prepare&& prepare) {
+    World w = build_world(d);
+    prepare(w);
+    RunContext ctx;
+    ctx.threads = threads;
+    w.run(steps, ctx);
+    return w;
+}
+
 constexpr std::uint64_t kRecordedHash = 10769912963125638363ull;  // set from the printed value on a physics change
 // (issue 10: the normal increment is now the exact change of the gap, which the bonds and the
 // dashpots of this run see every step; first closing steps load only their closed part; the
@@ -79,18 +90,13 @@ TEST(Determinism, OneAndTwoThreadsAreBitIdentical) {
 TEST(Determinism, LargeModelUsesEveryParallelLoopAndStaysBitIdentical) {
     // 17 000 disks: above the threshold at which the per-body loops (Verlet, local damping) run
     // in parallel too, with local damping on so its loop does work.
-    auto run = [](int threads) {
-        CustomDef d = bonded_lattice(130, 130, 1e-3, 1e-4, 5e-2, 7);
-        d.model.linear.dp_nratio = 0.2;
-        World w = build_world(d);
+    CustomDef d = bonded_lattice(130, 130, 1e-3, 1e-4, 5e-2, 7);
+    d.model.linear.dp_nratio = 0.2;
+    auto damped = [](World& w) {
         for (std::size_t i = 0; i < w.bodies().size(); ++i) w.bodies().local_damping[i] = 0.3;
-        RunContext ctx;
-        ctx.threads = threads;
-        w.run(60, ctx);
-        return w;
     };
-    const World a = run(1);
-    const World b = run(2);
+    const World a = run_world(d, 1, 60, damped);
+    const World b = run_world(d, 2, 60, damped);
     ASSERT_GT(a.bodies().size(), 16384u);
     EXPECT_EQ(state_hash(a), state_hash(b));
     EXPECT_GT(a.energy().local_damping, 0.0);
@@ -100,18 +106,12 @@ TEST(Determinism, LargeLoosePackingRebuildsOnTwoThreadsBitIdentically) {
     // 17 000 unbonded disks pushed apart by their overlaps and random velocities: the contact
     // list is rebuilt as they move, and above 16 384 bodies the neighbour search of each
     // rebuild runs on both threads (NeighborGrid::find_pairs). The same bits as one thread.
-    auto run = [](int threads) {
-        CustomDef d = bonded_lattice(130, 130, 1e-3, 2e-3, 2.0, 11);
-        d.model.kind = ContactModelKind::linear;
-        d.bonds = BondMode::none;
-        World w = build_world(d);
-        RunContext ctx;
-        ctx.threads = threads;
-        w.run(400, ctx);
-        return w;
-    };
-    const World a = run(1);
-    const World b = run(2);
+    CustomDef d = bonded_lattice(130, 130, 1e-3, 2e-3, 2.0, 11);
+    d.model.kind = ContactModelKind::linear;
+    d.bonds = BondMode::none;
+    auto as_built = [](World&) {};
+    const World a = run_world(d, 1, 400, as_built);
+    const World b = run_world(d, 2, 400, as_built);
     ASSERT_GT(a.bodies().size(), 16384u);
     EXPECT_GE(a.rebuild_count(), 3u);  // rebuilt during the run, not only at the start
     EXPECT_EQ(b.rebuild_count(), a.rebuild_count());
