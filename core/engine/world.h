@@ -20,10 +20,12 @@
 //   bodies it touches first; the later threads' terms of those are added after the loop, in
 //   order), so the result is bit-identical for any thread count. Energy sums are serial at
 //   record time.
-// - No heap allocation in a step without a rebuild once the buffers have grown to their working
-//   size. A rebuild reuses the lists' capacity but allocates its merge plan (World::
-//   merge_candidates) and, above 16 384 bodies on a team, the later threads' pair lists of the
-//   neighbour search (released after the join: kept, they would add 8 B per pair to the state).
+// - No heap allocation in a step without a rebuild or a bond break once the buffers have grown
+//   to their working size. A rebuild reuses the lists' capacity but allocates its merge plan
+//   (World::merge_candidates) and, above 16 384 bodies on a team, the later threads' pair lists
+//   of the neighbour search (released after the join: kept, they would add 8 B per pair to the
+//   state); a rebuild or a bond break allocates the timestep estimate's per-body sums (72 B per
+//   disk, held for the call: compute_timestep).
 // - Rejected: per-thread force buffers summed at the end (a summation order that depends on the
 //   thread count), per-contact force slots gathered per body through a table (the former design:
 //   36 B per contact written and read back every step), linked cells with pointers (poor
