@@ -107,24 +107,13 @@ bool mostly_open(const GeometryBlock& g, const ForceBlock& f, std::size_t n) {
     return 2 * open_slots > n;
 }
 
-}  // namespace
-
-// Compiled with -fno-math-errno -fno-trapping-math, as pair_geometry.cpp: every lane computes
-// both sides of each select (a discarded lane may divide by zero), and the values are those of
-// the scalar kernel.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
-#endif
-void block_forces(const GeometryBlock& g, const ContactArrays& a, ForceBlock& f, std::size_t n, double dt,
-                  const BlockModel& model) {
-    const Flags m{model.lin_mode == 0, (model.dp_mode & 1) != 0, (model.dp_mode & 2) != 0};
-    const double fric = model.fric, tan_fa = model.pb_tan_fa, mcf = model.pb_mcf;
-    const ContactArrays c = a;  // locals: the stores below cannot change the pointers
-    widen_flags(c, f, n);
-    if (mostly_open(g, f, n)) {
-        for (std::size_t k = 0; k < n; ++k) f.pass[k] = ForceBlock::scalar;
-        return;
-    }
+// The pass over every slot of a block that is not mostly open (block_forces). Bonds: some slot
+// holds an intact bond; without one (an unbonded packing: genesis, scene (c)) the bond's lane and
+// its five arrays are left out. Inlined into each build of block_forces.
+template <bool Bonds>
+[[gnu::always_inline]] inline void slot_pass(const GeometryBlock& g, const ContactArrays& c, ForceBlock& f,
+                                             std::size_t n, double dt, const Flags& m, double fric, double tan_fa,
+                                             double mcf) {
 #pragma omp simd
     for (std::size_t k = 0; k < n; ++k) {
         const double gap = g.gap[k], d_dn = g.d_dn[k], d_ds = g.d_ds[k], d_theta = g.d_theta[k];
@@ -134,14 +123,22 @@ void block_forces(const GeometryBlock& g, const ContactArrays& a, ForceBlock& f,
         const bool open = (gap > 0.0) & !bonded & !was;  // World::force_blocks' skip
         const double fn_old = c.in.fn[k], fs_old = c.in.fs[k], fdn_old = c.in.fdn[k], fds_old = c.in.fds[k];
         const double e_slip_old = c.in.e_slip[k], e_dashpot_old = c.in.e_dashpot[k];
-        const double pb_fn_old = c.in.pb_fn[k], pb_fs_old = c.in.pb_fs[k], pb_m_old = c.in.pb_m[k];
 
         const LinearLane lin =
             linear_lane(now, gap, d_dn, d_ds, c.kn[k], c.ks[k], fric, fn_old, fs_old, e_slip_old, m.lin_absolute);
         const DashpotLane dp =
             dashpot_lane(now, bonded, lin, d_dn, d_ds, dt, c.cn[k], c.cs[k], fdn_old, fds_old, e_dashpot_old, m);
-        const BondLane pb = bond_lane(g, k, d_dn, d_ds, d_theta, pb_fn_old, pb_fs_old, pb_m_old, c.pb_ten[k],
-                                      c.pb_coh[k], tan_fa, mcf);
+        // without a bonded slot in the block (Bonds false) the bond's terms are zero and its state
+        // is not read or written
+        BondLane pb{0.0, 0.0, 0.0, false};
+        double pb_fn_old = 0.0, pb_fs_old = 0.0, pb_m_old = 0.0;
+        if constexpr (Bonds) {
+            pb_fn_old = c.in.pb_fn[k];
+            pb_fs_old = c.in.pb_fs[k];
+            pb_m_old = c.in.pb_m[k];
+            pb = bond_lane(g, k, d_dn, d_ds, d_theta, pb_fn_old, pb_fs_old, pb_m_old, c.pb_ten[k], c.pb_coh[k],
+                           tan_fa, mcf);
+        }
         const double bfn = bonded ? pb.fn : 0.0, bfs = bonded ? pb.fs : 0.0, bm = bonded ? pb.m : 0.0;
 
         // the resultant along n and t, then World::force_blocks' force and torques
@@ -165,15 +162,41 @@ void block_forces(const GeometryBlock& g, const ContactArrays& a, ForceBlock& f,
         f.slipping[k] = (write ? lin.slipping : slipping_old) ? 1.0 : 0.0;
         c.out.e_slip[k] = write & now ? lin.e_slip_closed : e_slip_old;
         c.out.e_dashpot[k] = write ? dp.e_dashpot : e_dashpot_old;
-        c.out.pb_fn[k] = write & bonded ? pb.fn : pb_fn_old;
-        c.out.pb_fs[k] = write & bonded ? pb.fs : pb_fs_old;
-        c.out.pb_m[k] = write & bonded ? pb.m : pb_m_old;
+        if constexpr (Bonds) {
+            c.out.pb_fn[k] = write & bonded ? pb.fn : pb_fn_old;
+            c.out.pb_fs[k] = write & bonded ? pb.fs : pb_fs_old;
+            c.out.pb_m[k] = write & bonded ? pb.m : pb_m_old;
+        }
         f.fx[k] = fx;
         f.fy[k] = fy;
         f.ti[k] = -(r1x * fy - r1y * fx) - bm;
         f.tj[k] = (r2x * fy - r2y * fx) + bm;
         f.pass[k] = open ? 0.0 : steady ? 1.0 : 2.0;
     }
+}
+
+}  // namespace
+
+// Compiled with -fno-math-errno -fno-trapping-math, as pair_geometry.cpp: every lane computes
+// both sides of each select (a discarded lane may divide by zero), and the values are those of
+// the scalar kernel.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#endif
+void block_forces(const GeometryBlock& g, const ContactArrays& a, ForceBlock& f, std::size_t n, double dt,
+                  const BlockModel& model, bool bonded_slots) {
+    const Flags m{model.lin_mode == 0, (model.dp_mode & 1) != 0, (model.dp_mode & 2) != 0};
+    const double fric = model.fric, tan_fa = model.pb_tan_fa, mcf = model.pb_mcf;
+    const ContactArrays c = a;  // locals: the stores below cannot change the pointers
+    widen_flags(c, f, n);
+    if (mostly_open(g, f, n)) {
+        for (std::size_t k = 0; k < n; ++k) f.pass[k] = ForceBlock::scalar;
+        return;
+    }
+    if (bonded_slots)
+        slot_pass<true>(g, c, f, n, dt, m, fric, tan_fa, mcf);
+    else
+        slot_pass<false>(g, c, f, n, dt, m, fric, tan_fa, mcf);
 #pragma omp simd
     for (std::size_t k = 0; k < n; ++k) c.out.slipping[k] = f.slipping[k] != 0.0 ? 1 : 0;
 }

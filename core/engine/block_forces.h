@@ -79,8 +79,10 @@ struct BlockModel {
 };
 
 // Advances the steady slots 0 .. n of contacts a (slot k is contact a + k) by one step, from the
-// block's geometry g (block_geometry, same slots), and sets every slot's pass.
+// block's geometry g (block_geometry, same slots, with the same bonded_slots), and sets every
+// slot's pass. bonded_slots: some slot holds an intact bond (false: none does, and the bond's
+// geometry in g is not read).
 void block_forces(const GeometryBlock& g, const ContactArrays& a, ForceBlock& f, std::size_t n, double dt,
-                  const BlockModel& model);
+                  const BlockModel& model, bool bonded_slots);
 
 }  // namespace demcal

@@ -12,7 +12,9 @@ namespace demcal {
 namespace {
 
 // One slot's outputs from its inputs: every line is the scalar formula it replaced, operand for
-// operand (same rounding). Inlined into each loop below, in each of their builds.
+// operand (same rounding). Inlined into each loop below, in each of their builds. Bonds: the
+// block has a bonded slot, so the bond's geometry is filled too.
+template <bool Bonds>
 [[gnu::always_inline]] inline void geometry_lane(GeometryBlock& g, std::size_t k, double dx, double dy, double ri,
                                                  double rj, double vxi, double vyi, double vxj, double vyj,
                                                  double wi, double wj, double dt, const BondStiffness& bond) {
@@ -46,6 +48,7 @@ namespace {
     g.d_dn[k] = d_dn;
     g.d_ds[k] = d_ds;
     g.d_theta[k] = d_theta;
+    if constexpr (!Bonds) return;
     const BondGeometry pb = bond_geometry(bond.pb_rmul, bond.pb_emod, bond.pb_kratio, ri, rj);
     g.pb_radius[k] = pb.radius;
     g.pb_inertia[k] = pb.inertia;
@@ -54,16 +57,42 @@ namespace {
     g.pb_kn_inertia[k] = pb.kn_inertia;
 }
 
+// The loops of block_geometry and gather_block_geometry, with or without the bond's geometry;
+// inlined into each build of their callers, so that they are vectorised for its ISA.
+template <bool Bonds>
+[[gnu::always_inline]] inline void geometry_lanes(GeometryBlock& g, std::size_t n, double dt, const BondStiffness& bond) {
+#pragma omp simd
+    for (std::size_t k = 0; k < n; ++k)
+        geometry_lane<Bonds>(g, k, g.dx[k], g.dy[k], g.ri[k], g.rj[k], g.vxi[k], g.vyi[k], g.vxj[k], g.vyj[k],
+                             g.wi[k], g.wj[k], dt, bond);
+}
+
+template <bool Bonds>
+[[gnu::always_inline]] inline void gather_geometry_lanes(const Bodies& b, const std::uint64_t* key, std::size_t n,
+                                                         double dt, const BondStiffness& bond, GeometryBlock& g) {
+    const double *x = b.x.data(), *y = b.y.data(), *r = b.radius.data();
+    const double *vx = b.vx.data(), *vy = b.vy.data(), *w = b.omega.data();
+#pragma omp simd
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::uint64_t i = key[k] >> 32, j = key[k] & 0xffffffffu;  // key_first, key_second
+        const double dx = x[j] - x[i], dy = y[j] - y[i];
+        g.dx[k] = dx;
+        g.dy[k] = dy;
+        geometry_lane<Bonds>(g, k, dx, dy, r[i], r[j], vx[i], vy[i], vx[j], vy[j], w[i], w[j], dt, bond);
+    }
+}
+
 }  // namespace
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
-void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest, const BondStiffness& bond) {
-#pragma omp simd
-    for (std::size_t k = 0; k < n; ++k)
-        geometry_lane(g, k, g.dx[k], g.dy[k], g.ri[k], g.rj[k], g.vxi[k], g.vyi[k], g.vxj[k], g.vyj[k], g.wi[k],
-                      g.wj[k], dt, bond);
+void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest, const BondStiffness& bond,
+                    bool bonded_slots) {
+    if (bonded_slots)
+        geometry_lanes<true>(g, n, dt, bond);
+    else
+        geometry_lanes<false>(g, n, dt, bond);
     if (at_rest) {
         for (std::size_t k = 0; k < n; ++k) g.d_dn[k] = g.d_ds[k] = g.d_theta[k] = 0.0;
     }
@@ -73,18 +102,11 @@ void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest, co
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
 void gather_block_geometry(const Bodies& b, const std::uint64_t* keys, std::size_t c0, std::size_t n, double dt,
-                           bool at_rest, const BondStiffness& bond, GeometryBlock& g) {
-    const double *x = b.x.data(), *y = b.y.data(), *r = b.radius.data();
-    const double *vx = b.vx.data(), *vy = b.vy.data(), *w = b.omega.data();
-    const std::uint64_t* key = keys + c0;
-#pragma omp simd
-    for (std::size_t k = 0; k < n; ++k) {
-        const std::uint64_t i = key[k] >> 32, j = key[k] & 0xffffffffu;  // key_first, key_second
-        const double dx = x[j] - x[i], dy = y[j] - y[i];
-        g.dx[k] = dx;
-        g.dy[k] = dy;
-        geometry_lane(g, k, dx, dy, r[i], r[j], vx[i], vy[i], vx[j], vy[j], w[i], w[j], dt, bond);
-    }
+                           bool at_rest, const BondStiffness& bond, bool bonded_slots, GeometryBlock& g) {
+    if (bonded_slots)
+        gather_geometry_lanes<true>(b, keys + c0, n, dt, bond, g);
+    else
+        gather_geometry_lanes<false>(b, keys + c0, n, dt, bond, g);
     if (at_rest) {
         for (std::size_t k = 0; k < n; ++k) g.d_dn[k] = g.d_ds[k] = g.d_theta[k] = 0.0;
     }

@@ -80,15 +80,18 @@ inline void gather_block(const Bodies& b, const std::uint64_t* keys, std::size_t
 }
 
 // Fills the outputs of slots 0 .. n from their inputs. at_rest: a force evaluation of the current
-// configuration without motion (every increment zero). The bond geometry is filled for every
-// slot, bonded or not (it is derived, not stored: contact_store.h): its two divisions and eight
-// products cost, in vector lanes, a fraction of the scalar ones.
-void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest, const BondStiffness& bond);
+// configuration without motion (every increment zero). bonded_slots: some slot of the block
+// holds an intact bond. Then the bond geometry is filled for every slot, bonded or not (it is
+// derived, not stored: contact_store.h; its two divisions and eight products cost, in vector
+// lanes, a fraction of the scalar ones); otherwise it is not filled at all (an unbonded packing,
+// as in genesis, does not pay for it).
+void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest, const BondStiffness& bond,
+                    bool bonded_slots);
 
 // gather_block without the periodic image, then block_geometry, in one vectorised loop (the
 // bodies read by index: no copy of them through the block's input arrays). Slots 0 .. n get the
 // same bits as the two calls; dx, dy are filled, the other inputs are not.
 void gather_block_geometry(const Bodies& b, const std::uint64_t* keys, std::size_t c0, std::size_t n, double dt,
-                           bool at_rest, const BondStiffness& bond, GeometryBlock& g);
+                           bool at_rest, const BondStiffness& bond, bool bonded_slots, GeometryBlock& g);
 
 }  // namespace demcal

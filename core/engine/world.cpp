@@ -631,6 +631,13 @@ inline ContactResultant advance_contact(ContactStore& s, std::size_t c, const Ge
     return r;
 }
 
+// Whether one of n contacts holds an intact bond (a loop the compiler vectorises).
+inline bool any_intact_bond(const BondState* bond, std::size_t n) {
+    unsigned any = 0;
+    for (std::size_t k = 0; k < n; ++k) any |= bond[k] == BondState::bonded ? 1u : 0u;
+    return any != 0;
+}
+
 // Contacts per block of the force stage: the geometry of a block (pair_geometry.h, 184 B per
 // contact) stays in L1 between the two passes.
 constexpr std::size_t force_block = GeometryBlock::capacity;
@@ -806,13 +813,16 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
     ForceBlock law;
     for (std::size_t blk = blk0; blk < blk1; ++blk) {
         const std::size_t c0 = blk * force_block, c1 = std::min(nc, c0 + force_block);
+        // A block without an intact bond (every block of an unbonded packing) skips the bond's
+        // geometry and force law and their arrays: its slots' results are the same bits.
+        const bool bonds = any_intact_bond(store.bond.data() + c0, c1 - c0);
         if (periodic) {
             gather_block(b, keys, c0, c1 - c0, periodic, period, geo);
-            block_geometry(geo, c1 - c0, dt, at_rest_, bond_stiffness);
+            block_geometry(geo, c1 - c0, dt, at_rest_, bond_stiffness, bonds);
         } else {
-            gather_block_geometry(b, keys, c0, c1 - c0, dt, at_rest_, bond_stiffness, geo);
+            gather_block_geometry(b, keys, c0, c1 - c0, dt, at_rest_, bond_stiffness, bonds, geo);
         }
-        block_forces(geo, ContactArrays::of(store, c0), law, c1 - c0, dt, block_model);
+        block_forces(geo, ContactArrays::of(store, c0), law, c1 - c0, dt, block_model, bonds);
         for (std::size_t c = c0; c < c1; ++c) {
             const std::size_t k = c - c0;
             if (law.pass[k] == ForceBlock::open) continue;

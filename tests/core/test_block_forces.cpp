@@ -44,7 +44,7 @@ void fill(Case& c, std::mt19937_64& rng, int lin_mode, int dp_mode) {
         g.vxi[k] = sym(rng), g.vyi[k] = sym(rng), g.vxj[k] = sym(rng), g.vyj[k] = sym(rng);
         g.wi[k] = 300.0 * sym(rng), g.wj[k] = 300.0 * sym(rng);
     }
-    block_geometry(g, n, c.dt, false, bond);
+    block_geometry(g, n, c.dt, false, bond, true);
 
     ContactStore& s = c.store;
     s.resize(n);
@@ -110,6 +110,13 @@ ContactState state_of(const ContactStore& s, std::size_t k) {
     ContactState st = s.state(k);
     if (s.bond[k] != BondState::bonded) st.pb_fn = st.pb_fs = st.pb_m = 0.0;  // the kernel's view
     return st;
+}
+
+// Whether a slot of 0 .. n holds an intact bond (World::force_blocks' bonded_slots).
+bool has_intact_bond(const Case& c, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k)
+        if (c.store.bond[k] == BondState::bonded) return true;
+    return false;
 }
 
 struct Tally {
@@ -207,7 +214,7 @@ TEST(BlockForces, SteadySlotsAreTheKernelBitForBitAndTheRestAreLeftToIt) {
         ForceBlock f;
         // every length of the last, partial block, and the full one
         const std::size_t n = round % 3 ? GeometryBlock::capacity : 1 + static_cast<std::size_t>(round) % GeometryBlock::capacity;
-        block_forces(after.geo, ContactArrays::of(after.store, 0), f, n, after.dt, after.model);
+        block_forces(after.geo, ContactArrays::of(after.store, 0), f, n, after.dt, after.model, has_intact_bond(after, n));
         expect_matches_kernel(before, after, f, n, t);
         if (HasFatalFailure()) return;
         // the slots past n are not written
@@ -251,11 +258,49 @@ TEST(BlockForces, ABlockMostlyOfOpenSlotsIsLeftToTheScalarPath) {
     ASSERT_GT(2 * open, GeometryBlock::capacity);
     Case after = before;
     ForceBlock f;
-    block_forces(after.geo, ContactArrays::of(after.store, 0), f, GeometryBlock::capacity, after.dt, after.model);
+    block_forces(after.geo, ContactArrays::of(after.store, 0), f, GeometryBlock::capacity, after.dt, after.model,
+                 has_intact_bond(after, GeometryBlock::capacity));
     for (std::size_t k = 0; k < GeometryBlock::capacity; ++k) {
         ASSERT_EQ(f.pass[k], ForceBlock::scalar) << k;
         ASSERT_TRUE(same_bits(after.store.fn[k], before.store.fn[k])) << k;
         ASSERT_TRUE(same_bits(after.store.e_dashpot[k], before.store.e_dashpot[k])) << k;
         ASSERT_EQ(after.store.slipping[k], before.store.slipping[k]) << k;
     }
+}
+
+TEST(BlockForces, ABlockWithoutIntactBondsGivesTheSameBitsWithoutTheBondPass) {
+    // bonded_slots = false leaves the bond's lane out: every slot's state, pass and force must
+    // be the ones of the full pass, and the bond records (a broken bond's) stay as they were.
+    std::mt19937_64 rng(17);
+    std::size_t steady = 0, broken = 0;
+    for (int round = 0; round < 40; ++round) {
+        Case before;
+        fill(before, rng, round % 2, (round / 2) % 4);
+        for (std::size_t k = 0; k < GeometryBlock::capacity; ++k) {
+            if (before.store.bond[k] == BondState::bonded) before.store.bond[k] = BondState::broken_shear;
+            broken += before.store.bond[k] != BondState::none ? 1 : 0;
+        }
+        Case full = before, lean = before;
+        ForceBlock ff, fl;
+        const std::size_t n = GeometryBlock::capacity;
+        block_forces(full.geo, ContactArrays::of(full.store, 0), ff, n, full.dt, full.model, true);
+        block_forces(lean.geo, ContactArrays::of(lean.store, 0), fl, n, lean.dt, lean.model, false);
+        for (std::size_t k = 0; k < n; ++k) {
+            ASSERT_EQ(ff.pass[k], fl.pass[k]) << k;
+            for (auto [a, b] : {std::pair{full.store.fn[k], lean.store.fn[k]}, {full.store.fs[k], lean.store.fs[k]},
+                                {full.store.fdn[k], lean.store.fdn[k]}, {full.store.fds[k], lean.store.fds[k]},
+                                {full.store.e_dashpot[k], lean.store.e_dashpot[k]},
+                                {full.store.e_slip[k], lean.store.e_slip[k]},
+                                {lean.store.pb_fn[k], before.store.pb_fn[k]}, {lean.store.pb_fs[k], before.store.pb_fs[k]},
+                                {lean.store.pb_m[k], before.store.pb_m[k]}})
+                ASSERT_TRUE(same_bits(a, b)) << k;
+            ASSERT_EQ(full.store.slipping[k], lean.store.slipping[k]) << k;
+            if (ff.pass[k] != ForceBlock::steady) continue;
+            ++steady;
+            for (auto [a, b] : {std::pair{ff.fx[k], fl.fx[k]}, {ff.fy[k], fl.fy[k]}, {ff.ti[k], fl.ti[k]}, {ff.tj[k], fl.tj[k]}})
+                ASSERT_TRUE(same_bits(a, b)) << k;
+        }
+    }
+    EXPECT_GT(steady, 1000u);
+    EXPECT_GT(broken, 1000u);
 }

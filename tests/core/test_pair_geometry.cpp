@@ -103,7 +103,7 @@ TEST(PairGeometry, VectorisedBlockEqualsTheScalarFormulaBitForBit) {
         // every length of the last, partial block, and the full one
         const std::size_t n = round % 2 ? GeometryBlock::capacity : 1 + static_cast<std::size_t>(round) % GeometryBlock::capacity;
         const double dt = 1e-7 * (1.0 + round % 7);
-        block_geometry(g, n, dt, false, bond);
+        block_geometry(g, n, dt, false, bond, true);
         expect_block_matches(g, n, dt, false);
     }
 }
@@ -114,7 +114,7 @@ TEST(PairGeometry, CoincidentCentresTakeTheXAxisAndRestIsStill) {
     fill_random(g, rng);
     g.dx[3] = g.dy[3] = 0.0;         // coincident centres: n = (1, 0), no NaN
     g.dx[7] = 1e-200, g.dy[7] = 0.0;  // the squares underflow: dist = 0 as well
-    block_geometry(g, GeometryBlock::capacity, 1e-7, false, bond);
+    block_geometry(g, GeometryBlock::capacity, 1e-7, false, bond, true);
     expect_block_matches(g, GeometryBlock::capacity, 1e-7, false);
     EXPECT_EQ(g.nx[3], 1.0);
     EXPECT_EQ(g.ny[3], 0.0);
@@ -122,7 +122,7 @@ TEST(PairGeometry, CoincidentCentresTakeTheXAxisAndRestIsStill) {
     EXPECT_TRUE(std::isfinite(g.d_dn[3]));
     // a force evaluation at rest: geometry, no increments
     fill_random(g, rng);
-    block_geometry(g, 40, 1e-7, true, bond);
+    block_geometry(g, 40, 1e-7, true, bond, true);
     expect_block_matches(g, 40, 1e-7, true);
     EXPECT_EQ(g.d_dn[0], 0.0);
     EXPECT_EQ(g.d_theta[39], 0.0);
@@ -150,8 +150,8 @@ TEST(PairGeometry, FusedGatherEqualsGatherThenGeometryBitForBit) {
             const std::size_t n = std::min(GeometryBlock::capacity, keys.size() - c0);
             GeometryBlock two, fused;
             gather_block(b, keys.data(), c0, n, false, 0.0, two);
-            block_geometry(two, n, 1e-7, at_rest, bond);
-            gather_block_geometry(b, keys.data(), c0, n, 1e-7, at_rest, bond, fused);
+            block_geometry(two, n, 1e-7, at_rest, bond, true);
+            gather_block_geometry(b, keys.data(), c0, n, 1e-7, at_rest, bond, true, fused);
             for (std::size_t k = 0; k < n; ++k) {
                 for (auto [p, q] : {std::pair{two.dx[k], fused.dx[k]}, {two.dy[k], fused.dy[k]}, {two.gap[k], fused.gap[k]},
                                     {two.nx[k], fused.nx[k]}, {two.ny[k], fused.ny[k]}, {two.r1x[k], fused.r1x[k]},
@@ -162,6 +162,43 @@ TEST(PairGeometry, FusedGatherEqualsGatherThenGeometryBitForBit) {
                                     {two.pb_kn_inertia[k], fused.pb_kn_inertia[k]}})
                     ASSERT_TRUE(same_bits(p, q)) << c0 + k;
             }
+        }
+    }
+}
+
+TEST(PairGeometry, ABlockWithoutBondsGetsTheSameGeometryAndLeavesTheBondsOut) {
+    // bonded_slots = false: the contact geometry is the same bits, the bond's is not written
+    std::mt19937_64 rng(31);
+    Bodies b;
+    std::uniform_real_distribution<double> pos(-3e-3, 3e-3), rad(0.5e-3, 1.5e-3), vel(-2.0, 2.0);
+    for (int k = 0; k < 200; ++k) {
+        b.add(pos(rng), pos(rng), rad(rng), 2650.0);
+        b.vx.back() = vel(rng), b.vy.back() = vel(rng), b.omega.back() = 100.0 * vel(rng);
+    }
+    std::vector<std::uint64_t> keys;
+    for (std::uint32_t i = 0; i + 1 < 200; ++i) keys.push_back(pair_key(i, i + 1 + i % 7 > 199 ? 199 : i + 1 + i % 7));
+    const std::size_t n = GeometryBlock::capacity;
+    for (const bool fused : {false, true}) {
+        GeometryBlock with, without;
+        for (std::size_t k = 0; k < n; ++k) without.pb_radius[k] = without.pb_kn_area[k] = -1.0;  // sentinels
+        if (fused) {
+            gather_block_geometry(b, keys.data(), 0, n, 1e-7, false, bond, true, with);
+            gather_block_geometry(b, keys.data(), 0, n, 1e-7, false, bond, false, without);
+        } else {
+            gather_block(b, keys.data(), 0, n, false, 0.0, with);
+            gather_block(b, keys.data(), 0, n, false, 0.0, without);
+            block_geometry(with, n, 1e-7, false, bond, true);
+            block_geometry(without, n, 1e-7, false, bond, false);
+        }
+        for (std::size_t k = 0; k < n; ++k) {
+            for (auto [p, q] : {std::pair{with.gap[k], without.gap[k]}, {with.nx[k], without.nx[k]},
+                                {with.ny[k], without.ny[k]}, {with.r1x[k], without.r1x[k]}, {with.r1y[k], without.r1y[k]},
+                                {with.d_dn[k], without.d_dn[k]}, {with.d_ds[k], without.d_ds[k]},
+                                {with.d_theta[k], without.d_theta[k]}, {with.dx[k], without.dx[k]}})
+                ASSERT_TRUE(same_bits(p, q)) << k;
+            ASSERT_EQ(without.pb_radius[k], -1.0) << k;
+            ASSERT_EQ(without.pb_kn_area[k], -1.0) << k;
+            ASSERT_GT(with.pb_radius[k], 0.0) << k;
         }
     }
 }
