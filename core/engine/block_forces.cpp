@@ -109,8 +109,11 @@ bool mostly_open(const GeometryBlock& g, const ForceBlock& f, std::size_t n) {
 
 // The pass over every slot of a block that is not mostly open (block_forces). Bonds: some slot
 // holds an intact bond; without one (an unbonded packing: genesis, scene (c)) the bond's lane and
-// its five arrays are left out. Inlined into each build of block_forces.
-template <bool Bonds>
+// its five arrays are left out. Dashpots: some contact may have a dashpot coefficient or force;
+// without (a model with beta_n = beta_s = 0 whose stored dashpot forces are zero: genesis, the
+// static tests) the dashpot's lane and its five arrays are left out: its forces would be +-0 and
+// its energy unchanged. Inlined into each build of block_forces.
+template <bool Bonds, bool Dashpots>
 [[gnu::always_inline]] inline void slot_pass(const GeometryBlock& g, const ContactArrays& c, ForceBlock& f,
                                              std::size_t n, double dt, const Flags& m, double fric, double tan_fa,
                                              double mcf) {
@@ -121,13 +124,21 @@ template <bool Bonds>
         const bool was = f.was[k] != 0.0;
         const bool bonded = f.bonded[k] != 0.0;
         const bool open = (gap > 0.0) & !bonded & !was;  // World::force_blocks' skip
-        const double fn_old = c.in.fn[k], fs_old = c.in.fs[k], fdn_old = c.in.fdn[k], fds_old = c.in.fds[k];
-        const double e_slip_old = c.in.e_slip[k], e_dashpot_old = c.in.e_dashpot[k];
+        const double fn_old = c.in.fn[k], fs_old = c.in.fs[k];
+        const double e_slip_old = c.in.e_slip[k];
 
         const LinearLane lin =
             linear_lane(now, gap, d_dn, d_ds, c.kn[k], c.ks[k], fric, fn_old, fs_old, e_slip_old, m.lin_absolute);
-        const DashpotLane dp =
-            dashpot_lane(now, bonded, lin, d_dn, d_ds, dt, c.cn[k], c.cs[k], fdn_old, fds_old, e_dashpot_old, m);
+        // without dashpots (Dashpots false) their forces are +0 and their state is not read or
+        // written (the full lane would store +-0 and leave the energy as it was)
+        DashpotLane dp{0.0, 0.0, 0.0};
+        double fdn_old = 0.0, fds_old = 0.0, e_dashpot_old = 0.0;
+        if constexpr (Dashpots) {
+            fdn_old = c.in.fdn[k];
+            fds_old = c.in.fds[k];
+            e_dashpot_old = c.in.e_dashpot[k];
+            dp = dashpot_lane(now, bonded, lin, d_dn, d_ds, dt, c.cn[k], c.cs[k], fdn_old, fds_old, e_dashpot_old, m);
+        }
         // without a bonded slot in the block (Bonds false) the bond's terms are zero and its state
         // is not read or written
         BondLane pb{0.0, 0.0, 0.0, false};
@@ -157,11 +168,13 @@ template <bool Bonds>
         const bool slipping_old = f.slipping[k] != 0.0;
         c.out.fn[k] = write ? lin.fn : fn_old;
         c.out.fs[k] = write ? lin.fs : fs_old;
-        c.out.fdn[k] = write ? dp.fdn : fdn_old;
-        c.out.fds[k] = write ? dp.fds : fds_old;
         f.slipping[k] = (write ? lin.slipping : slipping_old) ? 1.0 : 0.0;
         c.out.e_slip[k] = write & now ? lin.e_slip_closed : e_slip_old;
-        c.out.e_dashpot[k] = write ? dp.e_dashpot : e_dashpot_old;
+        if constexpr (Dashpots) {
+            c.out.fdn[k] = write ? dp.fdn : fdn_old;
+            c.out.fds[k] = write ? dp.fds : fds_old;
+            c.out.e_dashpot[k] = write ? dp.e_dashpot : e_dashpot_old;
+        }
         if constexpr (Bonds) {
             c.out.pb_fn[k] = write & bonded ? pb.fn : pb_fn_old;
             c.out.pb_fs[k] = write & bonded ? pb.fs : pb_fs_old;
@@ -184,7 +197,7 @@ template <bool Bonds>
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
 void block_forces(const GeometryBlock& g, const ContactArrays& a, ForceBlock& f, std::size_t n, double dt,
-                  const BlockModel& model, bool bonded_slots) {
+                  const BlockModel& model, bool bonded_slots, bool dashpots) {
     const Flags m{model.lin_mode == 0, (model.dp_mode & 1) != 0, (model.dp_mode & 2) != 0};
     const double fric = model.fric, tan_fa = model.pb_tan_fa, mcf = model.pb_mcf;
     const ContactArrays c = a;  // locals: the stores below cannot change the pointers
@@ -193,10 +206,14 @@ void block_forces(const GeometryBlock& g, const ContactArrays& a, ForceBlock& f,
         for (std::size_t k = 0; k < n; ++k) f.pass[k] = ForceBlock::scalar;
         return;
     }
-    if (bonded_slots)
-        slot_pass<true>(g, c, f, n, dt, m, fric, tan_fa, mcf);
+    if (bonded_slots && dashpots)
+        slot_pass<true, true>(g, c, f, n, dt, m, fric, tan_fa, mcf);
+    else if (bonded_slots)
+        slot_pass<true, false>(g, c, f, n, dt, m, fric, tan_fa, mcf);
+    else if (dashpots)
+        slot_pass<false, true>(g, c, f, n, dt, m, fric, tan_fa, mcf);
     else
-        slot_pass<false>(g, c, f, n, dt, m, fric, tan_fa, mcf);
+        slot_pass<false, false>(g, c, f, n, dt, m, fric, tan_fa, mcf);
 #pragma omp simd
     for (std::size_t k = 0; k < n; ++k) c.out.slipping[k] = f.slipping[k] != 0.0 ? 1 : 0;
 }

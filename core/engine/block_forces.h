@@ -81,8 +81,10 @@ struct BlockModel {
 // Advances the steady slots 0 .. n of contacts a (slot k is contact a + k) by one step, from the
 // block's geometry g (block_geometry, same slots, with the same bonded_slots), and sets every
 // slot's pass. bonded_slots: some slot holds an intact bond (false: none does, and the bond's
-// geometry in g is not read).
+// geometry in g is not read). dashpots: false only if every slot's dashpot coefficients and
+// stored dashpot forces are +-0 (ContactStore::dashpot_free); their arrays are then not read or
+// written, and the results are those of the full pass but for the sign of a zero dashpot force.
 void block_forces(const GeometryBlock& g, const ContactArrays& a, ForceBlock& f, std::size_t n, double dt,
-                  const BlockModel& model, bool bonded_slots);
+                  const BlockModel& model, bool bonded_slots, bool dashpots);
 
 }  // namespace demcal

@@ -85,6 +85,10 @@ ContactState ContactStore::state(std::size_t k) const {
 }
 
 void ContactStore::set(std::size_t k, const ContactConfig& cfg, const ContactState& st) {
+    if (cfg.cn != 0.0 || cfg.cs != 0.0 || st.fdn != 0.0 || st.fds != 0.0) {
+        dashpot_free_ = false;
+        dashpot_rescan_due_ = true;
+    }
     kn[k] = cfg.kn;
     ks[k] = cfg.ks;
     cn[k] = cfg.cn;
@@ -152,6 +156,17 @@ void ContactStore::assign(const PairList& list) {
     resize(list.size());
     key = list.key;
     for (std::size_t k = 0; k < list.size(); ++k) set(k, list.config[k], list.state[k]);
+}
+
+void ContactStore::rescan_dashpots() {
+    dashpot_rescan_due_ = false;
+    for (std::size_t k = 0; k < size(); ++k) {
+        if (cn[k] != 0.0 || cs[k] != 0.0 || fdn[k] != 0.0 || fds[k] != 0.0) {
+            dashpot_free_ = false;
+            return;
+        }
+    }
+    dashpot_free_ = true;
 }
 
 std::size_t ContactStore::memory_bytes() const {

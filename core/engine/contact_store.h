@@ -118,7 +118,11 @@ public:
     void for_each_array(F&& f) const { each_array(*this, f); }
 
     std::size_t size() const { return key.size(); }
-    void clear() { for_each_array([](auto& v) { v.clear(); }); }
+    void clear() {
+        for_each_array([](auto& v) { v.clear(); });
+        dashpot_free_ = true;
+        dashpot_rescan_due_ = false;
+    }
 
     // Contact k's intact bond between disks of radii ri, rj (zero when it has none).
     BondGeometry bond_geometry(std::size_t k, double ri, double rj) const;
@@ -148,7 +152,21 @@ public:
     double retired_slip(std::size_t k) const { return e_slip[k]; }
     double retired_break(std::size_t k) const { return e_break[k]; }
 
+    // Whether every contact's cn, cs, fdn and fds are +-0 (a model without dashpots, once its
+    // stored dashpot forces are zero): the force stage may then leave the dashpot out
+    // (block_forces). Kept by set() (a non-zero value clears it) and by rescan_dashpots(); the
+    // force stage keeps it true (a zero coefficient gives a +-0 force), and so do the moves,
+    // inserts and resizes (they copy stored values or add zeros).
+    bool dashpot_free() const { return dashpot_free_; }
+    // A set() since the last rescan stored a non-zero dashpot coefficient or force.
+    bool dashpot_rescan_due() const { return dashpot_rescan_due_; }
+    // Sets dashpot_free() from the arrays (a scan that stops at the first non-zero value).
+    void rescan_dashpots();
+
 private:
+    bool dashpot_free_ = true;
+    bool dashpot_rescan_due_ = false;
+
     // the one list of the arrays, for both constnesses
     template <class Self, class F>
     static void each_array(Self& s, F& f) {

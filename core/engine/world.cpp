@@ -689,6 +689,10 @@ void World::contact_forces(int threads) {
     }  // omp parallel
     if (team_asked > 1) balance_force_split(team_asked);
     join_force_stage();
+    // After a change that stored a dashpot coefficient or force (set_model, a loaded specimen,
+    // a new contact): a model without dashpots has just written +-0 to every dashpot force, and
+    // the next stages may leave them out.
+    if (contacts_.dashpot_rescan_due()) contacts_.rescan_dashpots();
     if (eligible)
         team_probe_record(one_thread, std::chrono::duration<double>(std::chrono::steady_clock::now() - t_stage).count());
 }
@@ -798,6 +802,9 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
     const BlockModel block_model{model.fric, model.pb_tan_fa, model.pb_mcf, model.dp_mode, model.lin_mode};
     const bool periodic = settings_.periodic_x.has_value();
     const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
+    // Without dashpots (beta_n = beta_s = 0: genesis, the static tests) the force law leaves them
+    // out: the same forces, and the dashpot energy as it was.
+    const bool dashpots = !store.dashpot_free();
     ForceScratch& mine = scratch_[me];
     const std::uint16_t* owner = force_owner_.data();
     auto add = [&](std::uint32_t body, double fx, double fy, double tq) {
@@ -822,7 +829,7 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
         } else {
             gather_block_geometry(b, keys, c0, c1 - c0, dt, at_rest_, bond_stiffness, bonds, geo);
         }
-        block_forces(geo, ContactArrays::of(store, c0), law, c1 - c0, dt, block_model, bonds);
+        block_forces(geo, ContactArrays::of(store, c0), law, c1 - c0, dt, block_model, bonds, dashpots);
         for (std::size_t c = c0; c < c1; ++c) {
             const std::size_t k = c - c0;
             if (law.pass[k] == ForceBlock::open) continue;

@@ -214,7 +214,8 @@ TEST(BlockForces, SteadySlotsAreTheKernelBitForBitAndTheRestAreLeftToIt) {
         ForceBlock f;
         // every length of the last, partial block, and the full one
         const std::size_t n = round % 3 ? GeometryBlock::capacity : 1 + static_cast<std::size_t>(round) % GeometryBlock::capacity;
-        block_forces(after.geo, ContactArrays::of(after.store, 0), f, n, after.dt, after.model, has_intact_bond(after, n));
+        block_forces(after.geo, ContactArrays::of(after.store, 0), f, n, after.dt, after.model, has_intact_bond(after, n),
+                     true);
         expect_matches_kernel(before, after, f, n, t);
         if (HasFatalFailure()) return;
         // the slots past n are not written
@@ -259,7 +260,7 @@ TEST(BlockForces, ABlockMostlyOfOpenSlotsIsLeftToTheScalarPath) {
     Case after = before;
     ForceBlock f;
     block_forces(after.geo, ContactArrays::of(after.store, 0), f, GeometryBlock::capacity, after.dt, after.model,
-                 has_intact_bond(after, GeometryBlock::capacity));
+                 has_intact_bond(after, GeometryBlock::capacity), true);
     for (std::size_t k = 0; k < GeometryBlock::capacity; ++k) {
         ASSERT_EQ(f.pass[k], ForceBlock::scalar) << k;
         ASSERT_TRUE(same_bits(after.store.fn[k], before.store.fn[k])) << k;
@@ -283,8 +284,8 @@ TEST(BlockForces, ABlockWithoutIntactBondsGivesTheSameBitsWithoutTheBondPass) {
         Case full = before, lean = before;
         ForceBlock ff, fl;
         const std::size_t n = GeometryBlock::capacity;
-        block_forces(full.geo, ContactArrays::of(full.store, 0), ff, n, full.dt, full.model, true);
-        block_forces(lean.geo, ContactArrays::of(lean.store, 0), fl, n, lean.dt, lean.model, false);
+        block_forces(full.geo, ContactArrays::of(full.store, 0), ff, n, full.dt, full.model, true, true);
+        block_forces(lean.geo, ContactArrays::of(lean.store, 0), fl, n, lean.dt, lean.model, false, true);
         for (std::size_t k = 0; k < n; ++k) {
             ASSERT_EQ(ff.pass[k], fl.pass[k]) << k;
             for (auto [a, b] : {std::pair{full.store.fn[k], lean.store.fn[k]}, {full.store.fs[k], lean.store.fs[k]},
@@ -303,4 +304,48 @@ TEST(BlockForces, ABlockWithoutIntactBondsGivesTheSameBitsWithoutTheBondPass) {
     }
     EXPECT_GT(steady, 1000u);
     EXPECT_GT(broken, 1000u);
+}
+
+TEST(BlockForces, ABlockWithoutDashpotsGivesTheSameForcesWithoutTheDashpotPass) {
+    // dashpots = false, for a block whose dashpot coefficients and forces are zero (a model with
+    // beta_n = beta_s = 0): every slot's state, pass and force must be the full pass's, the
+    // dashpot forces zero and the dashpot energy as it was (the full pass adds +-0 to it).
+    std::mt19937_64 rng(23);
+    std::size_t steady = 0, bonded = 0;
+    for (int round = 0; round < 40; ++round) {
+        Case before;
+        fill(before, rng, round % 2, (round / 2) % 4);
+        for (std::size_t k = 0; k < GeometryBlock::capacity; ++k) {
+            before.store.cn[k] = before.store.cs[k] = before.store.fdn[k] = before.store.fds[k] = 0.0;
+            if (round % 3 == 0 && before.store.bond[k] == BondState::bonded) before.store.bond[k] = BondState::none;
+            bonded += before.store.bond[k] == BondState::bonded ? 1 : 0;
+        }
+        Case full = before, lean = before;
+        ForceBlock ff, fl;
+        const std::size_t n = GeometryBlock::capacity;
+        const bool bonds = has_intact_bond(before, n);
+        block_forces(full.geo, ContactArrays::of(full.store, 0), ff, n, full.dt, full.model, bonds, true);
+        block_forces(lean.geo, ContactArrays::of(lean.store, 0), fl, n, lean.dt, lean.model, bonds, false);
+        for (std::size_t k = 0; k < n; ++k) {
+            ASSERT_EQ(ff.pass[k], fl.pass[k]) << k;
+            for (auto [a, b] : {std::pair{full.store.fn[k], lean.store.fn[k]}, {full.store.fs[k], lean.store.fs[k]},
+                                {full.store.e_dashpot[k], lean.store.e_dashpot[k]},
+                                {lean.store.e_dashpot[k], before.store.e_dashpot[k]},
+                                {full.store.e_slip[k], lean.store.e_slip[k]},
+                                {full.store.pb_fn[k], lean.store.pb_fn[k]}, {full.store.pb_fs[k], lean.store.pb_fs[k]},
+                                {full.store.pb_m[k], lean.store.pb_m[k]}})
+                ASSERT_TRUE(same_bits(a, b)) << k;
+            ASSERT_EQ(full.store.fdn[k], 0.0) << k;  // +-0 in the full pass
+            ASSERT_EQ(full.store.fds[k], 0.0) << k;
+            ASSERT_TRUE(same_bits(lean.store.fdn[k], 0.0)) << k;  // not written
+            ASSERT_TRUE(same_bits(lean.store.fds[k], 0.0)) << k;
+            ASSERT_EQ(full.store.slipping[k], lean.store.slipping[k]) << k;
+            if (ff.pass[k] != ForceBlock::steady) continue;
+            ++steady;
+            for (auto [a, b] : {std::pair{ff.fx[k], fl.fx[k]}, {ff.fy[k], fl.fy[k]}, {ff.ti[k], fl.ti[k]}, {ff.tj[k], fl.tj[k]}})
+                ASSERT_TRUE(same_bits(a, b)) << k;
+        }
+    }
+    EXPECT_GT(steady, 1000u);
+    EXPECT_GT(bonded, 1000u);
 }

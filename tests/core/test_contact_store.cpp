@@ -86,6 +86,34 @@ TEST(ContactStore, BrokenBondKeepsItsStrengthAndItsEnergyAndStiffensNothing) {
     EXPECT_GT(w.critical_timestep(), dt_intact) << "the bond's stiffness left the estimate";
 }
 
+TEST(ContactStore, DashpotFreeOnceAModelWithoutDashpotsHasWrittenZeroDashpotForces) {
+    // dashpot_free() lets the force stage leave the dashpots out (block_forces): it must be false
+    // while a coefficient or a stored force is non-zero, and true after the first stage of a
+    // model without dashpots, which from then on dissipates nothing in them.
+    World w = bonded_pair();
+    w.bodies().vx[1] = 0.05;  // [m/s] a slow pull: the dashpots act, the bond holds
+    RunContext ctx;
+    for (int k = 0; k < 100; ++k) w.step(ctx);
+    EXPECT_FALSE(w.contacts().dashpot_free());
+    ASSERT_NE(w.contacts().fdn[0], 0.0);
+    ContactModelDef m = w.settings().model;
+    m.linear.dp_nratio = m.linear.dp_sratio = 0.0;
+    w.set_model(m);
+    EXPECT_EQ(w.contacts().cn[0], 0.0);
+    EXPECT_FALSE(w.contacts().dashpot_free()) << "the stored dashpot force is last step's";
+    w.step(ctx);
+    EXPECT_TRUE(w.contacts().dashpot_free());
+    EXPECT_EQ(w.contacts().fdn[0], 0.0);
+    EXPECT_EQ(w.contacts().fds[0], 0.0);
+    const double e_dashpot = w.energy().dashpot;
+    for (int k = 0; k < 100; ++k) w.step(ctx);
+    EXPECT_TRUE(same_bits(w.energy().dashpot, e_dashpot));
+    EXPECT_EQ(w.contacts().state(0).bond, BondState::bonded);
+    m.linear.dp_nratio = 0.3;
+    w.set_model(m);
+    EXPECT_FALSE(w.contacts().dashpot_free());
+}
+
 TEST(ContactStore, RestoreKeepsABondThatFitsItsDisksAndRefusesOneThatDoesNot) {
     World a = bonded_pair();
     RunContext ctx;
