@@ -548,8 +548,12 @@ void World::integrate(int threads) {
     // Per body and independent; the max is order-free, so any thread count gives the same bits.
     // Non-periodic worlds take the vectorised loop (body_update.h), each thread its range.
     const bool team = body_team(threads);
-    if (!periodic) {
-#pragma omp parallel num_threads(threads) if (team) reduction(max : max_d2)
+    // (Without a team the loops run outside a parallel region: an OpenMP region with a false
+    // if clause still builds a team of one, and three of them per step were 3 % of the paper UCS.)
+    if (!periodic && !team) {
+        max_d2 = verlet_bodies(b, 0, n, dt);
+    } else if (!periodic) {
+#pragma omp parallel num_threads(threads) reduction(max : max_d2)
         {
             const auto t = static_cast<std::size_t>(omp_thread()), nt = static_cast<std::size_t>(omp_team());
             max_d2 = std::max(max_d2, verlet_bodies(b, n * t / nt, n * (t + 1) / nt, dt));
@@ -673,20 +677,25 @@ void World::contact_forces(int threads) {
     const auto t_stage = std::chrono::steady_clock::now();
     prepare_force_stage(team_asked, n_blocks);
     // One parallel region for all of it: on small models the threads' start and join, not the
-    // work, was a quarter of the step.
-#pragma omp parallel num_threads(threads) if (parallel)
-    {
-        // A team smaller than asked (a runtime thread limit) has no owner table: its first
-        // thread does all the work, as one thread would.
-        const bool full_team = omp_team() == team_asked;
-        const auto me = static_cast<std::size_t>(omp_thread());
-        if (full_team || me == 0) {
-            const auto t_start = std::chrono::steady_clock::now();
-            if (full_team && team_asked > 1) force_blocks(split_[me], split_[me + 1], me, true);
-            else force_blocks(0, n_blocks, me, false);
-            scratch_[me].busy_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-        }
-    }  // omp parallel
+    // work, was a quarter of the step. Without a team, no region (World::integrate says why).
+    if (!parallel) {
+        force_blocks(0, n_blocks, 0, false);
+    } else {
+#pragma omp parallel num_threads(threads)
+        {
+            // A team smaller than asked (a runtime thread limit) has no owner table: its first
+            // thread does all the work, as one thread would.
+            const bool full_team = omp_team() == team_asked;
+            const auto me = static_cast<std::size_t>(omp_thread());
+            if (full_team || me == 0) {
+                const auto t_start = std::chrono::steady_clock::now();
+                if (full_team && team_asked > 1) force_blocks(split_[me], split_[me + 1], me, true);
+                else force_blocks(0, n_blocks, me, false);
+                scratch_[me].busy_s =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+            }
+        }  // omp parallel
+    }
     if (team_asked > 1) balance_force_split(team_asked);
     join_force_stage();
     // After a change that stored a dashpot coefficient or force (set_model, a loaded specimen,
@@ -1157,8 +1166,11 @@ void World::damping(int threads) {
     Bodies& b = bodies_;
     const std::size_t n = b.size();
     const double dt = dt_;
-    const bool team = body_team(threads);
-#pragma omp parallel num_threads(threads) if (team)
+    if (!body_team(threads)) {
+        damp_bodies(b, 0, n, dt);  // outside a region (World::integrate says why)
+        return;
+    }
+#pragma omp parallel num_threads(threads)
     {
         const auto t = static_cast<std::size_t>(omp_thread()), nt = static_cast<std::size_t>(omp_team());
         damp_bodies(b, n * t / nt, n * (t + 1) / nt, dt);
