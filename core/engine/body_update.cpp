@@ -112,21 +112,24 @@ void damp_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
                 const double mag = std::copysign(alpha * std::abs(f), -v);
                 return v == 0.0 ? 0.0 : mag;
             };
-            const double ax = free.x[k] != 0.0 ? damp(fx[i], vx[i]) : 0.0;
-            const double ay = free.y[k] != 0.0 ? damp(fy[i], vy[i]) : 0.0;
-            const double at = free.rot[k] != 0.0 ? damp(tq[i], omega[i]) : 0.0;
+            // An undamped body (alpha = 0) gets zero damping and keeps its energy term (e - 0.0
+            // is e, bit for bit). Written as selects of the stored values (`on ? ax : 0.0`,
+            // `on ? e : e_local[i]`), GCC made them masked stores reloaded at once: a
+            // store-forwarding stall that was half of this loop's time in the paper UCS.
+            const bool on = alpha != 0.0;
+            const double ax = (free.x[k] != 0.0) & on ? damp(fx[i], vx[i]) : 0.0;
+            const double ay = (free.y[k] != 0.0) & on ? damp(fy[i], vy[i]) : 0.0;
+            const double at = (free.rot[k] != 0.0) & on ? damp(tq[i], omega[i]) : 0.0;
             // The damping force works over the centred step dt v^n (v^n the synchronised
             // velocity), as every force does in the leapfrog energy of World::energy().
             const double sx = vx[i] + h * (fx[i] + ax) * inv_mass[i];
             const double sy = vy[i] + h * (fy[i] + ay) * inv_mass[i];
             const double sw = omega[i] + h * (tq[i] + at) * inv_inertia[i];
-            const double e = e_local[i] - (ax * sx + ay * sy + at * sw) * dt;
-            // An undamped body (alpha = 0) gets zero damping and keeps its energy term.
-            const bool on = alpha != 0.0;
-            dfx[i] = on ? ax : 0.0;
-            dfy[i] = on ? ay : 0.0;
-            dtq[i] = on ? at : 0.0;
-            e_local[i] = on ? e : e_local[i];
+            const double work = (ax * sx + ay * sy + at * sw) * dt;
+            dfx[i] = ax;
+            dfy[i] = ay;
+            dtq[i] = at;
+            e_local[i] = e_local[i] - (on ? work : 0.0);
         }
     }
 }
