@@ -1252,7 +1252,27 @@ EnergyLedger World::energy() const {
         e.slip += st.e_slip;
         e.bond_break += st.e_break;
     };
-    for (std::size_t c = 0; c < contacts_.size(); ++c) add(contacts_.config(c, bodies_.radius), contacts_.state(c));
+    // The ball-ball contacts from the store's arrays, with the kernel's expressions: the same terms
+    // as add(config(c), state(c)), without building either (the UCS takes this ledger at every
+    // sample up to its peak: 2 % of the paper UCS went to building them).
+    const ContactStore& s = contacts_;
+    for (std::size_t c = 0; c < s.size(); ++c) {
+        double linear = 0.0;
+        if (s.kn[c] > 0.0) linear += 0.5 * s.fn[c] * s.fn[c] / s.kn[c];
+        if (s.ks[c] > 0.0) linear += 0.5 * s.fs[c] * s.fs[c] / s.ks[c];
+        e.strain_linear += linear;
+        double bond = 0.0;
+        if (s.bond[c] == BondState::bonded) {
+            const BondGeometry g =
+                s.bond_geometry(c, bodies_.radius[key_first(s.key[c])], bodies_.radius[key_second(s.key[c])]);
+            bond = 0.5 * s.pb_fn[c] * s.pb_fn[c] / g.kn_area + 0.5 * s.pb_fs[c] * s.pb_fs[c] / g.ks_area +
+                   0.5 * s.pb_m[c] * s.pb_m[c] / g.kn_inertia;
+        }
+        e.strain_bond += bond;
+        e.dashpot += s.e_dashpot[c];
+        e.slip += s.e_slip[c];
+        e.bond_break += s.e_break[c];
+    }
     for (std::size_t c = 0; c < wall_contacts_.size(); ++c) add(wall_contacts_.config[c], wall_contacts_.state[c]);
     e.strain_linear += e_switch_pending_;
     e.dashpot += e_retired_dashpot_;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <vector>
 
@@ -91,4 +92,71 @@ TEST(Energy, WallWorkIsBooked) {
     const double coarse = mismatch(1.0), fine = mismatch(0.1);
     EXPECT_LT(fine, 2e-3);
     EXPECT_LT(fine, coarse);
+}
+
+namespace {
+
+// The ledger's contact terms as the kernel's functions give them from each contact's
+// configuration and state (World::energy computes them from the store's arrays).
+EnergyLedger contact_terms_by_kernel(const World& w) {
+    EnergyLedger e;
+    auto add = [&e](const ContactConfig& cfg, const ContactState& st) {
+        e.strain_linear += linear_strain_energy(cfg, st);
+        e.strain_bond += bond_strain_energy(cfg, st);
+        e.dashpot += st.e_dashpot;
+        e.slip += st.e_slip;
+        e.bond_break += st.e_break;
+    };
+    for (std::size_t c = 0; c < w.contacts().size(); ++c) add(w.contact_config(c), w.contacts().state(c));
+    for (std::size_t c = 0; c < w.wall_contacts().size(); ++c) add(w.wall_contacts().config[c], w.wall_contacts().state[c]);
+    return e;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+}  // namespace
+
+TEST(Energy, ContactTermsFromTheArraysAreTheKernelsBitForBit) {
+    // A vibrating bonded lattice with dashpots (every contact closed and bonded: no switching
+    // defect pending, so the linear strain term is the contacts' alone).
+    CustomDef d = bonded_lattice(12, 12, r, 1e-3, 0.05, 5);
+    d.model.linear.dp_nratio = 0.1;
+    d.model.linear.dp_sratio = 0.05;
+    d.model.linear.fric = 0.3;
+    d.model.linear.kratio = 1.5;  // k_s != k_n and the bond's too: each term of its own
+    d.model.bond.pb_kratio = 2.0;
+    World w = build_world(d);
+    RunContext ctx;
+    w.run(300, ctx);
+    const EnergyLedger got = w.energy(), want = contact_terms_by_kernel(w);
+    EXPECT_GT(want.strain_bond, 0.0);
+    EXPECT_GT(want.strain_linear, 0.0);
+    EXPECT_GT(want.dashpot, 0.0);
+    EXPECT_TRUE(same_bits(got.strain_linear, want.strain_linear)) << got.strain_linear << " vs " << want.strain_linear;
+    EXPECT_TRUE(same_bits(got.strain_bond, want.strain_bond)) << got.strain_bond << " vs " << want.strain_bond;
+    EXPECT_TRUE(same_bits(got.dashpot, want.dashpot));
+    EXPECT_TRUE(same_bits(got.slip, want.slip));
+}
+
+TEST(Energy, BrokenBondTermsFromTheArraysAreTheKernels) {
+    // Bonds near their strength (the lattice's overlap loads them in tension): broken bonds (their
+    // released energy, no strain) beside intact ones (about 110 and 150 of 261 here).
+    CustomDef d = bonded_lattice(10, 10, r, 1e-3, 0.5, 9);
+    d.model.bond.pb_ten = d.model.bond.pb_coh = 5.5e7;
+    d.model.linear.dp_nratio = 0.05;
+    World w = build_world(d);
+    RunContext ctx;
+    w.run(400, ctx);
+    std::size_t broken = 0, intact = 0;
+    for (std::size_t c = 0; c < w.contacts().size(); ++c) {
+        broken += w.contacts().bond[c] == BondState::broken_tension || w.contacts().bond[c] == BondState::broken_shear;
+        intact += w.contacts().bond[c] == BondState::bonded;
+    }
+    ASSERT_GT(broken, 0u);
+    ASSERT_GT(intact, 0u);
+    const EnergyLedger got = w.energy(), want = contact_terms_by_kernel(w);
+    EXPECT_GT(want.bond_break, 0.0);
+    EXPECT_TRUE(same_bits(got.strain_bond, want.strain_bond)) << got.strain_bond << " vs " << want.strain_bond;
+    EXPECT_TRUE(same_bits(got.bond_break, want.bond_break));
+    EXPECT_TRUE(same_bits(got.dashpot, want.dashpot));
 }
