@@ -178,6 +178,19 @@ inline BondGeometry bond_geometry(double pb_rmul, double pb_emod, double pb_krat
     return g;
 }
 
+// bond_geometry with pb_kratio = 1, without its division (x / 1.0 is x): the same bits.
+inline BondGeometry bond_geometry_unit_kratio(double pb_rmul, double pb_emod, double r1, double r2) {
+    BondGeometry g;
+    g.radius = pb_rmul * (r2 < r1 ? r2 : r1);
+    const double kbar_n = pb_emod / (r1 + r2);  // [Pa/m]
+    g.area = 2.0 * g.radius;
+    g.inertia = 2.0 / 3.0 * g.radius * g.radius * g.radius;
+    g.kn_area = kbar_n * g.area;
+    g.ks_area = kbar_n * g.area;
+    g.kn_inertia = kbar_n * g.inertia;
+    return g;
+}
+
 // Installs a stress-free parallel bond with the given strengths (physics.md §1.3).
 void install_bond(const BondDef& def, double r1, double r2, double ten, double coh,
                   ContactConfig& cfg, ContactState& st);

@@ -13,8 +13,10 @@ namespace {
 
 // One slot's outputs from its inputs: every line is the scalar formula it replaced, operand for
 // operand (same rounding). Inlined into each loop below, in each of their builds. Bonds: the
-// block has a bonded slot, so the bond's geometry is filled too.
-template <bool Bonds>
+// block has a bonded slot, so the bond's geometry is filled too. UnitKratio: the bond's
+// pb_kratio is 1 (the paper's), and its shear stiffness is the normal one without the division
+// (x / 1.0 is x: the same bits; one of the slot's five divisions and two square roots).
+template <bool Bonds, bool UnitKratio = false>
 [[gnu::always_inline]] inline void geometry_lane(GeometryBlock& g, std::size_t k, double dx, double dy, double ri,
                                                  double rj, double vxi, double vyi, double vxj, double vyj,
                                                  double wi, double wj, double dt, const BondStiffness& bond) {
@@ -49,7 +51,8 @@ template <bool Bonds>
     g.d_ds[k] = d_ds;
     g.d_theta[k] = d_theta;
     if constexpr (!Bonds) return;
-    const BondGeometry pb = bond_geometry(bond.pb_rmul, bond.pb_emod, bond.pb_kratio, ri, rj);
+    const BondGeometry pb = UnitKratio ? bond_geometry_unit_kratio(bond.pb_rmul, bond.pb_emod, ri, rj)
+                                       : bond_geometry(bond.pb_rmul, bond.pb_emod, bond.pb_kratio, ri, rj);
     g.pb_radius[k] = pb.radius;
     g.pb_inertia[k] = pb.inertia;
     g.pb_kn_area[k] = pb.kn_area;
@@ -59,15 +62,15 @@ template <bool Bonds>
 
 // The loops of block_geometry and gather_block_geometry, with or without the bond's geometry;
 // inlined into each build of their callers, so that they are vectorised for its ISA.
-template <bool Bonds>
+template <bool Bonds, bool UnitKratio = false>
 [[gnu::always_inline]] inline void geometry_lanes(GeometryBlock& g, std::size_t n, double dt, const BondStiffness& bond) {
 #pragma omp simd
     for (std::size_t k = 0; k < n; ++k)
-        geometry_lane<Bonds>(g, k, g.dx[k], g.dy[k], g.ri[k], g.rj[k], g.vxi[k], g.vyi[k], g.vxj[k], g.vyj[k],
-                             g.wi[k], g.wj[k], dt, bond);
+        geometry_lane<Bonds, UnitKratio>(g, k, g.dx[k], g.dy[k], g.ri[k], g.rj[k], g.vxi[k], g.vyi[k], g.vxj[k],
+                                         g.vyj[k], g.wi[k], g.wj[k], dt, bond);
 }
 
-template <bool Bonds>
+template <bool Bonds, bool UnitKratio = false>
 [[gnu::always_inline]] inline void gather_geometry_lanes(const Bodies& b, const std::uint64_t* key, std::size_t n,
                                                          double dt, const BondStiffness& bond, GeometryBlock& g) {
     const double *x = b.x.data(), *y = b.y.data(), *r = b.radius.data();
@@ -78,7 +81,7 @@ template <bool Bonds>
         const double dx = x[j] - x[i], dy = y[j] - y[i];
         g.dx[k] = dx;
         g.dy[k] = dy;
-        geometry_lane<Bonds>(g, k, dx, dy, r[i], r[j], vx[i], vy[i], vx[j], vy[j], w[i], w[j], dt, bond);
+        geometry_lane<Bonds, UnitKratio>(g, k, dx, dy, r[i], r[j], vx[i], vy[i], vx[j], vy[j], w[i], w[j], dt, bond);
     }
 }
 
@@ -89,7 +92,9 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
 void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest, const BondStiffness& bond,
                     bool bonded_slots) {
-    if (bonded_slots)
+    if (bonded_slots && bond.pb_kratio == 1.0)
+        geometry_lanes<true, true>(g, n, dt, bond);
+    else if (bonded_slots)
         geometry_lanes<true>(g, n, dt, bond);
     else
         geometry_lanes<false>(g, n, dt, bond);
@@ -103,7 +108,9 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
 void gather_block_geometry(const Bodies& b, const std::uint64_t* keys, std::size_t c0, std::size_t n, double dt,
                            bool at_rest, const BondStiffness& bond, bool bonded_slots, GeometryBlock& g) {
-    if (bonded_slots)
+    if (bonded_slots && bond.pb_kratio == 1.0)
+        gather_geometry_lanes<true, true>(b, keys + c0, n, dt, bond, g);
+    else if (bonded_slots)
         gather_geometry_lanes<true>(b, keys + c0, n, dt, bond, g);
     else
         gather_geometry_lanes<false>(b, keys + c0, n, dt, bond, g);

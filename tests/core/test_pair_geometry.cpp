@@ -65,7 +65,8 @@ void fill_random(GeometryBlock& g, std::mt19937_64& rng) {
     }
 }
 
-void expect_block_matches(const GeometryBlock& g, std::size_t n, double dt, bool at_rest) {
+void expect_block_matches(const GeometryBlock& g, std::size_t n, double dt, bool at_rest,
+                          const BondStiffness& stiffness = bond) {
     for (std::size_t k = 0; k < n; ++k) {
         const Reference r = scalar_geometry(g, k, dt, at_rest);
         ASSERT_TRUE(same_bits(g.gap[k], r.gap)) << k;
@@ -80,9 +81,9 @@ void expect_block_matches(const GeometryBlock& g, std::size_t n, double dt, bool
         ContactConfig cfg;
         ContactState st;
         BondDef def;
-        def.pb_rmul = bond.pb_rmul;
-        def.pb_emod = bond.pb_emod;
-        def.pb_kratio = bond.pb_kratio;
+        def.pb_rmul = stiffness.pb_rmul;
+        def.pb_emod = stiffness.pb_emod;
+        def.pb_kratio = stiffness.pb_kratio;
         install_bond(def, g.ri[k], g.rj[k], 1e6, 1e6, cfg, st);
         ASSERT_TRUE(same_bits(g.pb_radius[k], cfg.pb_radius)) << k;
         ASSERT_TRUE(same_bits(g.pb_inertia[k], cfg.pb_inertia)) << k;
@@ -105,6 +106,51 @@ TEST(PairGeometry, VectorisedBlockEqualsTheScalarFormulaBitForBit) {
         const double dt = 1e-7 * (1.0 + round % 7);
         block_geometry(g, n, dt, false, bond, true);
         expect_block_matches(g, n, dt, false);
+    }
+}
+
+TEST(PairGeometry, AUnitBondKratioGivesTheSameBitsWithoutItsDivision) {
+    // pb_kratio = 1 (the paper's) takes the build without the shear stiffness's division: both
+    // loops must still give install_bond's bond geometry, bit for bit.
+    const BondStiffness unit{0.9, 55e9, 1.0};
+    std::mt19937_64 rng(14);
+    GeometryBlock g;
+    for (int round = 0; round < 200; ++round) {
+        fill_random(g, rng);
+        const double dt = 1e-7 * (1.0 + round % 5);
+        block_geometry(g, GeometryBlock::capacity, dt, false, unit, true);
+        expect_block_matches(g, GeometryBlock::capacity, dt, false, unit);
+    }
+    // the fused gather over bodies, as in PairGeometry.FusedGatherEqualsGatherThenGeometryBitForBit
+    Bodies b;
+    std::uniform_real_distribution<double> pos(0.0, 1e-2), rad(0.5e-3, 1.5e-3), vel(-2.0, 2.0);
+    for (int i = 0; i < 300; ++i) {
+        const auto id = b.add(pos(rng), pos(rng), rad(rng), 2650.0);
+        b.vx[id] = vel(rng);
+        b.vy[id] = vel(rng);
+        b.omega[id] = 100.0 * vel(rng);
+    }
+    std::vector<std::uint64_t> keys;
+    for (std::uint32_t i = 0; i + 7 < 300 && keys.size() < GeometryBlock::capacity; ++i) keys.push_back(pair_key(i, i + 7));
+    GeometryBlock fused;
+    gather_block_geometry(b, keys.data(), 0, keys.size(), 1e-7, false, unit, true, fused);
+    GeometryBlock two;
+    gather_block(b, keys.data(), 0, keys.size(), false, 0.0, two);
+    block_geometry(two, keys.size(), 1e-7, false, bond, true);  // kratio 1.7: a different shear stiffness
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+        ContactConfig cfg;
+        ContactState st;
+        BondDef def;
+        def.pb_rmul = unit.pb_rmul;
+        def.pb_emod = unit.pb_emod;
+        def.pb_kratio = unit.pb_kratio;
+        install_bond(def, b.radius[key_first(keys[k])], b.radius[key_second(keys[k])], 1e6, 1e6, cfg, st);
+        ASSERT_TRUE(same_bits(fused.pb_ks_area[k], cfg.pb_ks_area)) << k;
+        ASSERT_TRUE(same_bits(fused.pb_kn_area[k], cfg.pb_kn_area)) << k;
+        ASSERT_TRUE(same_bits(fused.pb_kn_inertia[k], cfg.pb_kn_inertia)) << k;
+        ASSERT_TRUE(same_bits(fused.gap[k], two.gap[k])) << k;
+        ASSERT_TRUE(same_bits(fused.d_dn[k], two.d_dn[k])) << k;
+        ASSERT_FALSE(same_bits(fused.pb_ks_area[k], two.pb_ks_area[k])) << k;
     }
 }
 
