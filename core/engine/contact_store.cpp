@@ -85,10 +85,9 @@ ContactState ContactStore::state(std::size_t k) const {
 }
 
 void ContactStore::set(std::size_t k, const ContactConfig& cfg, const ContactState& st) {
-    if (cfg.cn != 0.0 || cfg.cs != 0.0 || st.fdn != 0.0 || st.fds != 0.0) {
-        dashpot_free_ = false;
-        dashpot_rescan_due_ = true;
-    }
+    // a non-zero value ends dashpot_free(); any value may be the last non-zero one overwritten
+    if (cfg.cn != 0.0 || cfg.cs != 0.0 || st.fdn != 0.0 || st.fds != 0.0) dashpot_free_ = false;
+    if (!dashpot_free_) dashpot_rescan_due_ = true;
     kn[k] = cfg.kn;
     ks[k] = cfg.ks;
     cn[k] = cfg.cn;

@@ -158,7 +158,8 @@ public:
     // force stage keeps it true (a zero coefficient gives a +-0 force), and so do the moves,
     // inserts and resizes (they copy stored values or add zeros).
     bool dashpot_free() const { return dashpot_free_; }
-    // A set() since the last rescan stored a non-zero dashpot coefficient or force.
+    // A set() since the last rescan stored a non-zero dashpot coefficient or force, or overwrote
+    // values while dashpot_free() was false.
     bool dashpot_rescan_due() const { return dashpot_rescan_due_; }
     // Sets dashpot_free() from the arrays (a scan that stops at the first non-zero value).
     void rescan_dashpots();

@@ -112,6 +112,12 @@ TEST(ContactStore, DashpotFreeOnceAModelWithoutDashpotsHasWrittenZeroDashpotForc
     m.linear.dp_nratio = 0.3;
     w.set_model(m);
     EXPECT_FALSE(w.contacts().dashpot_free());
+    // back to none before any step: the stored forces are zero already, and the first stage's
+    // rescan finds the store free again
+    m.linear.dp_nratio = 0.0;
+    w.set_model(m);
+    w.step(ctx);
+    EXPECT_TRUE(w.contacts().dashpot_free());
 }
 
 TEST(ContactStore, RestoreKeepsABondThatFitsItsDisksAndRefusesOneThatDoesNot) {
