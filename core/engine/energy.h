@@ -3,6 +3,8 @@
 // and what the boundaries did. For an exact integrator, stored + dissipated - work is constant;
 // the explicit scheme makes it constant to O(dt^2) at beta = 0 and O(dt) with dashpots.
 
+#include "core/engine/contact_model.h"
+
 namespace demcal {
 
 struct EnergyLedger {
@@ -15,6 +17,15 @@ struct EnergyLedger {
     double bond_break = 0.0;      // [J] bond strain energy released when bonds broke
     double absorbed = 0.0;        // [J] taken by viscous (quiet) boundaries
     double boundary_work = 0.0;   // [J] work done on the disks by walls, drivers and constraints
+
+    // One contact's terms: its strain energies (the kernel's) and what it dissipated.
+    void add_contact(const ContactConfig& cfg, const ContactState& st) {
+        strain_linear += linear_strain_energy(cfg, st);
+        strain_bond += bond_strain_energy(cfg, st);
+        dashpot += st.e_dashpot;
+        slip += st.e_slip;
+        bond_break += st.e_break;
+    }
 
     double stored() const { return kinetic + strain_linear + strain_bond; }
     double dissipated() const { return dashpot + slip + local_damping + bond_break + absorbed; }

@@ -1245,35 +1245,35 @@ EnergyLedger World::energy() const {
         if (!(b.fixed[i] & dof_rot)) e.kinetic += 0.5 * b.inertia[i] * b.omega[i] * (b.omega[i] + dt * aw);
         e.local_damping += b.e_local[i];
     }
-    auto add = [&e](const ContactConfig& cfg, const ContactState& st) {
-        e.strain_linear += linear_strain_energy(cfg, st);
-        e.strain_bond += bond_strain_energy(cfg, st);
-        e.dashpot += st.e_dashpot;
-        e.slip += st.e_slip;
-        e.bond_break += st.e_break;
+    // The ball-ball contacts from the store's arrays, through the kernel's strain energies: the
+    // same terms as e.add_contact(config(c), state(c)), without building either (the UCS takes
+    // this ledger at every sample up to its peak: 2 % of the paper UCS went to building them).
+    struct StrainConfig {
+        double kn, ks, pb_kn_area = 0.0, pb_ks_area = 0.0, pb_kn_inertia = 0.0;
     };
-    // The ball-ball contacts from the store's arrays, with the kernel's expressions: the same terms
-    // as add(config(c), state(c)), without building either (the UCS takes this ledger at every
-    // sample up to its peak: 2 % of the paper UCS went to building them).
+    struct StrainState {
+        double fn, fs;
+        BondState bond;
+        double pb_fn, pb_fs, pb_m;
+    };
     const ContactStore& s = contacts_;
     for (std::size_t c = 0; c < s.size(); ++c) {
-        double linear = 0.0;
-        if (s.kn[c] > 0.0) linear += 0.5 * s.fn[c] * s.fn[c] / s.kn[c];
-        if (s.ks[c] > 0.0) linear += 0.5 * s.fs[c] * s.fs[c] / s.ks[c];
-        e.strain_linear += linear;
-        double bond = 0.0;
-        if (s.bond[c] == BondState::bonded) {
+        StrainConfig cfg{s.kn[c], s.ks[c]};
+        const StrainState st{s.fn[c], s.fs[c], s.bond[c], s.pb_fn[c], s.pb_fs[c], s.pb_m[c]};
+        if (st.bond == BondState::bonded) {
             const BondGeometry g =
                 s.bond_geometry(c, bodies_.radius[key_first(s.key[c])], bodies_.radius[key_second(s.key[c])]);
-            bond = 0.5 * s.pb_fn[c] * s.pb_fn[c] / g.kn_area + 0.5 * s.pb_fs[c] * s.pb_fs[c] / g.ks_area +
-                   0.5 * s.pb_m[c] * s.pb_m[c] / g.kn_inertia;
+            cfg.pb_kn_area = g.kn_area;
+            cfg.pb_ks_area = g.ks_area;
+            cfg.pb_kn_inertia = g.kn_inertia;
         }
-        e.strain_bond += bond;
+        e.strain_linear += kernel::linear_strain_energy(cfg, st);
+        e.strain_bond += kernel::bond_strain_energy(cfg, st);
         e.dashpot += s.e_dashpot[c];
         e.slip += s.e_slip[c];
         e.bond_break += s.e_break[c];
     }
-    for (std::size_t c = 0; c < wall_contacts_.size(); ++c) add(wall_contacts_.config[c], wall_contacts_.state[c]);
+    for (std::size_t c = 0; c < wall_contacts_.size(); ++c) e.add_contact(wall_contacts_.config[c], wall_contacts_.state[c]);
     e.strain_linear += e_switch_pending_;
     e.dashpot += e_retired_dashpot_;
     e.slip += e_retired_slip_;

@@ -202,6 +202,21 @@ void expect_matches_kernel(const Case& before, const Case& after, const ForceBlo
     }
 }
 
+// What a lean build of block_forces (a lane left out) must share with the full pass at slot k,
+// bit for bit: the pass, the linear state and, for a steady slot, the force and torques.
+void expect_same_slot(const Case& full, const ForceBlock& ff, const Case& lean, const ForceBlock& fl, std::size_t k,
+                      std::size_t& steady) {
+    ASSERT_EQ(ff.pass[k], fl.pass[k]) << k;
+    for (auto [a, b] : {std::pair{full.store.fn[k], lean.store.fn[k]}, {full.store.fs[k], lean.store.fs[k]},
+                        {full.store.e_slip[k], lean.store.e_slip[k]}})
+        ASSERT_TRUE(same_bits(a, b)) << k;
+    ASSERT_EQ(full.store.slipping[k], lean.store.slipping[k]) << k;
+    if (ff.pass[k] != ForceBlock::steady) return;
+    ++steady;
+    for (auto [a, b] : {std::pair{ff.fx[k], fl.fx[k]}, {ff.fy[k], fl.fy[k]}, {ff.ti[k], fl.ti[k]}, {ff.tj[k], fl.tj[k]}})
+        ASSERT_TRUE(same_bits(a, b)) << k;
+}
+
 }  // namespace
 
 TEST(BlockForces, SteadySlotsAreTheKernelBitForBitAndTheRestAreLeftToIt) {
@@ -287,18 +302,11 @@ TEST(BlockForces, ABlockWithoutIntactBondsGivesTheSameBitsWithoutTheBondPass) {
         block_forces(full.geo, ContactArrays::of(full.store, 0), ff, n, full.dt, full.model, true, true);
         block_forces(lean.geo, ContactArrays::of(lean.store, 0), fl, n, lean.dt, lean.model, false, true);
         for (std::size_t k = 0; k < n; ++k) {
-            ASSERT_EQ(ff.pass[k], fl.pass[k]) << k;
-            for (auto [a, b] : {std::pair{full.store.fn[k], lean.store.fn[k]}, {full.store.fs[k], lean.store.fs[k]},
-                                {full.store.fdn[k], lean.store.fdn[k]}, {full.store.fds[k], lean.store.fds[k]},
+            ASSERT_NO_FATAL_FAILURE(expect_same_slot(full, ff, lean, fl, k, steady));
+            for (auto [a, b] : {std::pair{full.store.fdn[k], lean.store.fdn[k]}, {full.store.fds[k], lean.store.fds[k]},
                                 {full.store.e_dashpot[k], lean.store.e_dashpot[k]},
-                                {full.store.e_slip[k], lean.store.e_slip[k]},
                                 {lean.store.pb_fn[k], before.store.pb_fn[k]}, {lean.store.pb_fs[k], before.store.pb_fs[k]},
                                 {lean.store.pb_m[k], before.store.pb_m[k]}})
-                ASSERT_TRUE(same_bits(a, b)) << k;
-            ASSERT_EQ(full.store.slipping[k], lean.store.slipping[k]) << k;
-            if (ff.pass[k] != ForceBlock::steady) continue;
-            ++steady;
-            for (auto [a, b] : {std::pair{ff.fx[k], fl.fx[k]}, {ff.fy[k], fl.fy[k]}, {ff.ti[k], fl.ti[k]}, {ff.tj[k], fl.tj[k]}})
                 ASSERT_TRUE(same_bits(a, b)) << k;
         }
     }
@@ -327,11 +335,9 @@ TEST(BlockForces, ABlockWithoutDashpotsGivesTheSameForcesWithoutTheDashpotPass) 
         block_forces(full.geo, ContactArrays::of(full.store, 0), ff, n, full.dt, full.model, bonds, true);
         block_forces(lean.geo, ContactArrays::of(lean.store, 0), fl, n, lean.dt, lean.model, bonds, false);
         for (std::size_t k = 0; k < n; ++k) {
-            ASSERT_EQ(ff.pass[k], fl.pass[k]) << k;
-            for (auto [a, b] : {std::pair{full.store.fn[k], lean.store.fn[k]}, {full.store.fs[k], lean.store.fs[k]},
-                                {full.store.e_dashpot[k], lean.store.e_dashpot[k]},
+            ASSERT_NO_FATAL_FAILURE(expect_same_slot(full, ff, lean, fl, k, steady));
+            for (auto [a, b] : {std::pair{full.store.e_dashpot[k], lean.store.e_dashpot[k]},
                                 {lean.store.e_dashpot[k], before.store.e_dashpot[k]},
-                                {full.store.e_slip[k], lean.store.e_slip[k]},
                                 {full.store.pb_fn[k], lean.store.pb_fn[k]}, {full.store.pb_fs[k], lean.store.pb_fs[k]},
                                 {full.store.pb_m[k], lean.store.pb_m[k]}})
                 ASSERT_TRUE(same_bits(a, b)) << k;
@@ -339,11 +345,6 @@ TEST(BlockForces, ABlockWithoutDashpotsGivesTheSameForcesWithoutTheDashpotPass) 
             ASSERT_EQ(full.store.fds[k], 0.0) << k;
             ASSERT_TRUE(same_bits(lean.store.fdn[k], 0.0)) << k;  // not written
             ASSERT_TRUE(same_bits(lean.store.fds[k], 0.0)) << k;
-            ASSERT_EQ(full.store.slipping[k], lean.store.slipping[k]) << k;
-            if (ff.pass[k] != ForceBlock::steady) continue;
-            ++steady;
-            for (auto [a, b] : {std::pair{ff.fx[k], fl.fx[k]}, {ff.fy[k], fl.fy[k]}, {ff.ti[k], fl.ti[k]}, {ff.tj[k], fl.tj[k]}})
-                ASSERT_TRUE(same_bits(a, b)) << k;
         }
     }
     EXPECT_GT(steady, 1000u);

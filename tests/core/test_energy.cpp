@@ -97,18 +97,12 @@ TEST(Energy, WallWorkIsBooked) {
 namespace {
 
 // The ledger's contact terms as the kernel's functions give them from each contact's
-// configuration and state (World::energy computes them from the store's arrays).
+// configuration and state (World::energy computes the ball-ball ones from the store's arrays).
 EnergyLedger contact_terms_by_kernel(const World& w) {
     EnergyLedger e;
-    auto add = [&e](const ContactConfig& cfg, const ContactState& st) {
-        e.strain_linear += linear_strain_energy(cfg, st);
-        e.strain_bond += bond_strain_energy(cfg, st);
-        e.dashpot += st.e_dashpot;
-        e.slip += st.e_slip;
-        e.bond_break += st.e_break;
-    };
-    for (std::size_t c = 0; c < w.contacts().size(); ++c) add(w.contact_config(c), w.contacts().state(c));
-    for (std::size_t c = 0; c < w.wall_contacts().size(); ++c) add(w.wall_contacts().config[c], w.wall_contacts().state[c]);
+    for (std::size_t c = 0; c < w.contacts().size(); ++c) e.add_contact(w.contact_config(c), w.contacts().state(c));
+    for (std::size_t c = 0; c < w.wall_contacts().size(); ++c)
+        e.add_contact(w.wall_contacts().config[c], w.wall_contacts().state[c]);
     return e;
 }
 

@@ -65,6 +65,18 @@ void fill_random(GeometryBlock& g, std::mt19937_64& rng) {
     }
 }
 
+// A bond's configuration as install_bond computes it for disks of radii ri, rj.
+ContactConfig installed_bond(const BondStiffness& stiffness, double ri, double rj) {
+    ContactConfig cfg;
+    ContactState st;
+    BondDef def;
+    def.pb_rmul = stiffness.pb_rmul;
+    def.pb_emod = stiffness.pb_emod;
+    def.pb_kratio = stiffness.pb_kratio;
+    install_bond(def, ri, rj, 1e6, 1e6, cfg, st);
+    return cfg;
+}
+
 void expect_block_matches(const GeometryBlock& g, std::size_t n, double dt, bool at_rest,
                           const BondStiffness& stiffness = bond) {
     for (std::size_t k = 0; k < n; ++k) {
@@ -78,13 +90,7 @@ void expect_block_matches(const GeometryBlock& g, std::size_t n, double dt, bool
         ASSERT_TRUE(same_bits(g.d_ds[k], r.d_ds)) << k;
         ASSERT_TRUE(same_bits(g.d_theta[k], r.d_theta)) << k;
         // the bond's geometry, as install_bond computes it
-        ContactConfig cfg;
-        ContactState st;
-        BondDef def;
-        def.pb_rmul = stiffness.pb_rmul;
-        def.pb_emod = stiffness.pb_emod;
-        def.pb_kratio = stiffness.pb_kratio;
-        install_bond(def, g.ri[k], g.rj[k], 1e6, 1e6, cfg, st);
+        const ContactConfig cfg = installed_bond(stiffness, g.ri[k], g.rj[k]);
         ASSERT_TRUE(same_bits(g.pb_radius[k], cfg.pb_radius)) << k;
         ASSERT_TRUE(same_bits(g.pb_inertia[k], cfg.pb_inertia)) << k;
         ASSERT_TRUE(same_bits(g.pb_kn_area[k], cfg.pb_kn_area)) << k;
@@ -138,13 +144,7 @@ TEST(PairGeometry, AUnitBondKratioGivesTheSameBitsWithoutItsDivision) {
     gather_block(b, keys.data(), 0, keys.size(), false, 0.0, two);
     block_geometry(two, keys.size(), 1e-7, false, bond, true);  // kratio 1.7: a different shear stiffness
     for (std::size_t k = 0; k < keys.size(); ++k) {
-        ContactConfig cfg;
-        ContactState st;
-        BondDef def;
-        def.pb_rmul = unit.pb_rmul;
-        def.pb_emod = unit.pb_emod;
-        def.pb_kratio = unit.pb_kratio;
-        install_bond(def, b.radius[key_first(keys[k])], b.radius[key_second(keys[k])], 1e6, 1e6, cfg, st);
+        const ContactConfig cfg = installed_bond(unit, b.radius[key_first(keys[k])], b.radius[key_second(keys[k])]);
         ASSERT_TRUE(same_bits(fused.pb_ks_area[k], cfg.pb_ks_area)) << k;
         ASSERT_TRUE(same_bits(fused.pb_kn_area[k], cfg.pb_kn_area)) << k;
         ASSERT_TRUE(same_bits(fused.pb_kn_inertia[k], cfg.pb_kn_inertia)) << k;
