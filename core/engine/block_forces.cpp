@@ -1,5 +1,7 @@
 #include "core/engine/block_forces.h"
 
+#include "core/engine/contact_kernel.h"
+
 #include <cmath>
 
 namespace demcal {
@@ -17,7 +19,7 @@ struct Flags {
 };
 
 struct LinearLane {
-    double fn, fs, e_slip_closed;  // e_slip_closed: the slip energy if the slot stays closed
+    double fn, fs, de_slip_closed;  // de_slip_closed: the slip energy of the step if the slot stays closed
     bool slipping;
 };
 
@@ -25,7 +27,7 @@ struct LinearLane {
 // (nothing to book).
 [[gnu::always_inline]] inline LinearLane linear_lane(bool now, double gap, double d_dn, double d_ds, double kn,
                                                      double ks, double fric, double fn_old, double fs_old,
-                                                     double e_slip_old, bool lin_absolute) {
+                                                     bool lin_absolute) {
     const double closed = 1.0;
     const double fn_incremental = fn_old + kn * closed * d_dn;
     const double fn_closed = lin_absolute ? kn * (-gap) : (0.0 < fn_incremental ? fn_incremental : 0.0);
@@ -34,32 +36,28 @@ struct LinearLane {
     const double limit = fric * fn_closed;
     const bool slip = std::abs(trial) > limit;
     const double fs_closed = slip ? std::copysign(std::abs(limit), trial) : trial;  // with_sign_of
-    const double slip_work =
-        -0.5 * (fs_old + fs_closed) * dds - (fs_closed * fs_closed - fs_old * fs_old) / (2.0 * ks);
-    const double e_slip_closed = slip & (ks > 0.0) ? e_slip_old + slip_work : e_slip_old;
+    const double de_slip_closed = slip & (ks > 0.0) ? kernel::slip_work(fs_old, fs_closed, dds, ks) : 0.0;
     const bool slipping = now & slip;
-    return {now ? fn_closed : 0.0, now ? fs_closed : 0.0, e_slip_closed, slipping};
+    return {now ? fn_closed : 0.0, now ? fs_closed : 0.0, de_slip_closed, slipping};
 }
 
 struct DashpotLane {
-    double fdn, fds, e_dashpot;
+    double fdn, fds, de_dashpot;  // de_dashpot: the energy of the step
 };
 
 // update_dashpots: active = 1 for a bonded slot and for a closed one; an open unbonded one has
 // none.
 [[gnu::always_inline]] inline DashpotLane dashpot_lane(bool now, bool bonded, const LinearLane& lin, double d_dn,
                                                        double d_ds, double dt, double cn, double cs,
-                                                       double fdn_old, double fds_old, double e_dashpot_old,
-                                                       const Flags& m) {
+                                                       double fdn_old, double fds_old, const Flags& m) {
     const bool dashpots = bonded | now;
     const double active = 1.0;
     const double fdn_rate = active * cn * d_dn / dt;
     const double fds_rate = -active * cs * d_ds / dt;
     const double fdn_clipped = m.dp_no_tension & !bonded & (lin.fn + fdn_rate < 0.0) ? -lin.fn : fdn_rate;
     const double fds_clipped = m.dp_no_slip_shear & lin.slipping ? 0.0 : fds_rate;
-    const double e_dashpot_active =
-        e_dashpot_old + 0.5 * ((fdn_old + fdn_clipped) * d_dn - (fds_old + fds_clipped) * d_ds);
-    return {dashpots ? fdn_clipped : 0.0, dashpots ? fds_clipped : 0.0, dashpots ? e_dashpot_active : e_dashpot_old};
+    const double de_dashpot_active = 0.5 * ((fdn_old + fdn_clipped) * d_dn - (fds_old + fds_clipped) * d_ds);
+    return {dashpots ? fdn_clipped : 0.0, dashpots ? fds_clipped : 0.0, dashpots ? de_dashpot_active : 0.0};
 }
 
 struct BondLane {
@@ -125,19 +123,16 @@ template <bool Bonds, bool Dashpots>
         const bool bonded = f.bonded[k] != 0.0;
         const bool open = (gap > 0.0) & !bonded & !was;  // World::force_blocks' skip
         const double fn_old = c.in.fn[k], fs_old = c.in.fs[k];
-        const double e_slip_old = c.in.e_slip[k];
 
-        const LinearLane lin =
-            linear_lane(now, gap, d_dn, d_ds, c.kn[k], c.ks[k], fric, fn_old, fs_old, e_slip_old, m.lin_absolute);
+        const LinearLane lin = linear_lane(now, gap, d_dn, d_ds, c.kn[k], c.ks[k], fric, fn_old, fs_old, m.lin_absolute);
         // without dashpots (Dashpots false) their forces are +0 and their state is not read or
-        // written (the full lane would store +-0 and leave the energy as it was)
+        // written (the full lane would store +-0 and book +-0)
         DashpotLane dp{0.0, 0.0, 0.0};
-        double fdn_old = 0.0, fds_old = 0.0, e_dashpot_old = 0.0;
+        double fdn_old = 0.0, fds_old = 0.0;
         if constexpr (Dashpots) {
             fdn_old = c.in.fdn[k];
             fds_old = c.in.fds[k];
-            e_dashpot_old = c.in.e_dashpot[k];
-            dp = dashpot_lane(now, bonded, lin, d_dn, d_ds, dt, c.cn[k], c.cs[k], fdn_old, fds_old, e_dashpot_old, m);
+            dp = dashpot_lane(now, bonded, lin, d_dn, d_ds, dt, c.cn[k], c.cs[k], fdn_old, fds_old, m);
         }
         // without a bonded slot in the block (Bonds false) the bond's terms are zero and its state
         // is not read or written
@@ -161,19 +156,19 @@ template <bool Bonds, bool Dashpots>
         const double r1x = g.r1x[k], r1y = g.r1y[k];
         const double r2x = r1x - g.dx[k], r2y = r1y - g.dy[k];
 
-        // An open slot's values above are World::force_blocks' skip (linear forces zero, energies
-        // and bond as they were): it is written like a steady one. A scalar slot keeps its state.
+        // An open slot's values above are World::force_blocks' skip (linear forces zero, no energy,
+        // the bond as it was): it is written like a steady one. A scalar slot keeps its state.
         const bool steady = !open & (now == was) & !(bonded & pb.breaks) & (f.clean[k] != 0.0);
         const bool write = steady | open;
         const bool slipping_old = f.slipping[k] != 0.0;
         c.out.fn[k] = write ? lin.fn : fn_old;
         c.out.fs[k] = write ? lin.fs : fs_old;
         f.slipping[k] = (write ? lin.slipping : slipping_old) ? 1.0 : 0.0;
-        c.out.e_slip[k] = write & now ? lin.e_slip_closed : e_slip_old;
+        f.de_slip[k] = write & now ? lin.de_slip_closed : 0.0;
+        f.de_dashpot[k] = write ? dp.de_dashpot : 0.0;
         if constexpr (Dashpots) {
             c.out.fdn[k] = write ? dp.fdn : fdn_old;
             c.out.fds[k] = write ? dp.fds : fds_old;
-            c.out.e_dashpot[k] = write ? dp.e_dashpot : e_dashpot_old;
         }
         if constexpr (Bonds) {
             c.out.pb_fn[k] = write & bonded ? pb.fn : pb_fn_old;

@@ -37,7 +37,7 @@ namespace demcal {
 // store; with a single pointer it turns the store of the value just loaded into a conditional
 // store, and a conditional store in the loop stops the vectoriser.
 struct StateArrays {
-    double *fn, *fs, *fdn, *fds, *e_dashpot, *e_slip, *pb_fn, *pb_fs, *pb_m;
+    double *fn, *fs, *fdn, *fds, *pb_fn, *pb_fs, *pb_m;
     std::uint8_t* slipping;
 };
 struct ContactArrays {
@@ -47,10 +47,9 @@ struct ContactArrays {
     const BondState* bond;
     StateArrays in, out;
     static ContactArrays of(ContactStore& s, std::size_t c0) {
-        const StateArrays state{s.fn.data() + c0,       s.fs.data() + c0,     s.fdn.data() + c0,
-                                  s.fds.data() + c0,      s.e_dashpot.data() + c0, s.e_slip.data() + c0,
-                                  s.pb_fn.data() + c0,    s.pb_fs.data() + c0,  s.pb_m.data() + c0,
-                                  s.slipping.data() + c0};
+        const StateArrays state{s.fn.data() + c0,    s.fs.data() + c0,    s.fdn.data() + c0,
+                                s.fds.data() + c0,   s.pb_fn.data() + c0, s.pb_fs.data() + c0,
+                                s.pb_m.data() + c0,  s.slipping.data() + c0};
         return {s.kn.data() + c0,     s.ks.data() + c0,      s.cn.data() + c0,       s.cs.data() + c0,
                 s.pb_ten.data() + c0, s.pb_coh.data() + c0,  s.carried.data() + c0, s.touching.data() + c0,
                 s.bond.data() + c0,   state,                 state};
@@ -65,6 +64,9 @@ struct ForceBlock {
     // steady slots: the force on body j (minus it on body i) and the torques on i and j
     double fx[capacity], fy[capacity];  // [N]
     double ti[capacity], tj[capacity];  // [N m]
+    // steady and open slots: the energy their dashpots and their slip dissipated in this step
+    // (scalar slots: 0; the caller books the kernel's); the store keeps only the totals
+    double de_dashpot[capacity], de_slip[capacity];  // [J]
     // the pass's own: the byte flags as 0 or 1 (touching, intact bond, no carried defect, slipping)
     double was[capacity], bonded[capacity], clean[capacity], slipping[capacity];
 };

@@ -81,6 +81,12 @@ inline void open_linear(const Cfg& cfg, St& st) {
     st.touching = false;
 }
 
+// The energy a slipping shear spring dissipates in a step: the work done on it minus the change
+// of its stored energy (update_linear; World books the vectorised pass's with it too).
+inline double slip_work(double fs_old, double fs_new, double d_ds, double ks) {
+    return -0.5 * (fs_old + fs_new) * d_ds - (fs_new * fs_new - fs_old * fs_old) / (2.0 * ks);
+}
+
 // Linear component of a closed contact: no tension, Coulomb friction (physics.md §1.1). The
 // increments are scaled by the closed fraction of the step.
 template <class Cfg, class St>
@@ -97,10 +103,7 @@ inline void update_linear(const Cfg& cfg, St& st, const ContactKinematics& kin, 
     if (std::abs(trial) > limit) {
         st.fs = with_sign_of(limit, trial);
         st.slipping = true;
-        // Work done on the shear spring minus the change of its stored energy.
-        if (cfg.ks > 0.0) {
-            st.e_slip += -0.5 * (fs_old + st.fs) * d_ds - (st.fs * st.fs - fs_old * fs_old) / (2.0 * cfg.ks);
-        }
+        if (cfg.ks > 0.0) st.e_slip += slip_work(fs_old, st.fs, d_ds, cfg.ks);
     } else {
         st.fs = trial;
         st.slipping = false;

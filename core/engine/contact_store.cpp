@@ -73,9 +73,6 @@ ContactState ContactStore::state(std::size_t k) const {
     s.pb_fn = pb_fn[k];
     s.pb_fs = pb_fs[k];
     s.pb_m = pb_m[k];
-    s.e_break = e_break[k];
-    s.e_dashpot = e_dashpot[k];
-    s.e_slip = e_slip[k];
     s.bond = bond[k];
     s.slipping = slipping[k] != 0;
     s.touching = touching[k] != 0;
@@ -96,8 +93,6 @@ void ContactStore::set(std::size_t k, const ContactConfig& cfg, const ContactSta
     fs[k] = st.fs;
     fdn[k] = st.fdn;
     fds[k] = st.fds;
-    e_dashpot[k] = st.e_dashpot;
-    e_slip[k] = st.e_slip;
     carried[k] = st.carried;
     carry_age[k] = st.carry_age;
     slipping[k] = st.slipping ? 1 : 0;
@@ -110,11 +105,10 @@ void ContactStore::set(std::size_t k, const ContactConfig& cfg, const ContactSta
     pb_fn[k] = has_bond ? st.pb_fn : 0.0;
     pb_fs[k] = has_bond ? st.pb_fs : 0.0;
     pb_m[k] = has_bond ? st.pb_m : 0.0;
-    e_break[k] = has_bond ? st.e_break : 0.0;
 }
 
 void ContactStore::move_entries(const std::vector<EntryMove>& moves, int threads) {
-    // A merge that inserts a new pair moves every entry after it, in each of the 22 arrays: at a
+    // A merge that inserts a new pair moves every entry after it, in each of the 19 arrays: at a
     // 31 400-disk genesis's rebuilds (every 10 to 50 cycles) that was 2 % of its main thread.
     // The arrays are independent, so thread t takes every nt-th of them.
     constexpr std::size_t parallel_min_moves = 4096;
@@ -154,7 +148,12 @@ void ContactStore::assign(const PairList& list) {
     clear();
     resize(list.size());
     key = list.key;
-    for (std::size_t k = 0; k < list.size(); ++k) set(k, list.config[k], list.state[k]);
+    dissipated = DissipatedEnergy{};
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        const ContactState& st = list.state[k];
+        set(k, list.config[k], st);
+        dissipated.add({st.e_dashpot, st.e_slip, st.e_break});
+    }
 }
 
 void ContactStore::rescan_dashpots() {

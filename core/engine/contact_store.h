@@ -7,10 +7,18 @@
 //   per contact: the form a saved specimen, the ball-wall contacts and the closed-form tests use.
 // - ContactStore keeps per ball-ball contact only what differs between contacts and cannot be
 //   derived exactly, as structure of arrays (issue 12): the key, the four mixed stiffness and
-//   dashpot coefficients, the linear state, and the bond's strengths, forces and released energy
-//   (zero while never bonded): 144 B. What is the same for every ball-ball contact (friction,
-//   modes, the bond constants) is the world's model (World::set_model re-mixes every contact, so
-//   they cannot differ), kept once in ModelConstants.
+//   dashpot coefficients, the linear state, and the bond's strengths and forces (zero while
+//   never bonded): 120 B. What is the same for every ball-ball contact (friction, modes, the
+//   bond constants) is the world's model (World::set_model re-mixes every contact, so they
+//   cannot differ), kept once in ModelConstants.
+// - The energies the contacts dissipate (dashpots, slip, broken bonds) are totals over the
+//   store, not per contact: the ledger only ever needs their sum, and a per-contact running sum
+//   was 24 B per contact, 16 of them read and written by every step (scene (a), 100 k disks, 1
+//   thread: the step without that traffic ran 1.50 -> 1.71e7 particle-steps/s, interleaved
+//   runs, 2026-12-22). The force stage books each block's energy per step, and the blocks are
+//   added in block order (World::contact_forces), so the totals do not depend on the thread
+//   count. The exchange form's per-contact energies are booked by assign() and are zero in
+//   state(): a specimen carries its contacts' forces, not their history of dissipation.
 // - Why arrays: the force law runs vectorised over a block of contacts (block_forces.h), and
 //   reads and writes these arrays with vector loads and stores. With one 96-byte record per
 //   contact (and a 48-byte bond record behind an index) the pass had to copy every field into
@@ -32,6 +40,7 @@
 //   (core/scenes/morton_order.h): above 16 384 disks the random placement order made the
 //   partners of a contact cache misses.
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -57,6 +66,7 @@ struct PairList {
     std::vector<ContactConfig> config;
     std::vector<ContactState> state;
     std::size_t size() const { return key.size(); }
+    // Removes every contact; what they dissipated stays in `dissipated`.
     void clear() { key.clear(); config.clear(); state.clear(); }
     // list maintenance (World's merge of neighbour candidates)
     bool bonded(std::size_t k) const { return state[k].bond == BondState::bonded; }
@@ -74,6 +84,36 @@ struct PairList {
     double retired_dashpot(std::size_t k) const { return state[k].e_dashpot; }
     double retired_slip(std::size_t k) const { return state[k].e_slip; }
     double retired_break(std::size_t k) const { return state[k].e_break; }
+};
+
+// A running sum that keeps its rounding error (Neumaier's compensated sum). The store's totals
+// add a block's energy on every step of a run: a plain sum loses what a step adds once the total
+// is large (a specimen's settling books many orders of magnitude more than a wave run).
+class RunningSum {
+public:
+    void add(double x) {
+        const double t = sum_ + x;
+        error_ += std::abs(sum_) >= std::abs(x) ? (sum_ - t) + x : (x - t) + sum_;
+        sum_ = t;
+    }
+    double value() const { return sum_ + error_; }
+
+private:
+    double sum_ = 0.0, error_ = 0.0;
+};
+
+// The energy some contacts dissipated in one step.
+struct StepEnergy {
+    double dashpot = 0.0, slip = 0.0, bond_break = 0.0;  // [J]
+};
+
+struct DissipatedEnergy {
+    RunningSum dashpot, slip, bond_break;  // [J]
+    void add(const StepEnergy& e) {
+        dashpot.add(e.dashpot);
+        slip.add(e.slip);
+        bond_break.add(e.bond_break);
+    }
 };
 
 // What every ball-ball contact shares: the world's model.
@@ -99,17 +139,18 @@ public:
     std::vector<double> cn, cs;             // [N s/m] normal and shear dashpot coefficients
     std::vector<double> fn, fs;             // [N] linear normal (>= 0, compression) and shear force
     std::vector<double> fdn, fds;           // [N] normal and shear dashpot force
-    std::vector<double> e_dashpot, e_slip;  // [J] dissipated by the dashpots, by slip (cumulative)
     std::vector<float> carried;     // [J] switching defect not yet cancelled (World::switch_corrections)
     std::vector<std::uint8_t> carry_age;  // switching corrections since the last switch (ditto)
     std::vector<std::uint8_t> slipping, touching;  // 0 or 1
     std::vector<BondState> bond;
     // the parallel bond (physics.md §1.3): zero while never bonded; a broken bond keeps its
-    // strengths and the strain energy it released (forces zero) until its contact is retired
+    // strengths (forces zero) until its contact is retired
     std::vector<double> pb_ten, pb_coh;      // [Pa] tensile strength, cohesion
     std::vector<double> pb_fn, pb_fs, pb_m;  // [N], [N], [N m] bond forces and moment
-    std::vector<double> e_break;             // [J] bond strain energy released when it broke
     ModelConstants model;
+    // [J] dissipated by the store's contacts since assign() (those retired or cleared since
+    // included): by the dashpots, by frictional slip, and the strain energy of the bonds that broke
+    DissipatedEnergy dissipated;
 
     // f(array) for every per-contact array (resize, move, insert, memory)
     template <class F>
@@ -118,6 +159,7 @@ public:
     void for_each_array(F&& f) const { each_array(*this, f); }
 
     std::size_t size() const { return key.size(); }
+    // Removes every contact; what they dissipated stays in `dissipated`.
     void clear() {
         for_each_array([](auto& v) { v.clear(); });
         dashpot_free_ = true;
@@ -129,11 +171,14 @@ public:
     // The exchange form of contact k, as ContactConfig / ContactState held it; radius: the
     // bodies' radii (the derived part of the configuration).
     ContactConfig config(std::size_t k, const std::vector<double>& radius) const;
+    // Its energies (e_dashpot, e_slip, e_break) are zero: the store keeps only their totals.
     ContactState state(std::size_t k) const;
     BondState bond_state(std::size_t k) const { return bond[k]; }
-    // Overwrites contact k from the exchange form. The derived part of cfg is not read.
+    // Overwrites contact k from the exchange form. The derived part of cfg and the energies of st
+    // are not read.
     void set(std::size_t k, const ContactConfig& cfg, const ContactState& st);
     PairList to_pair_list(const std::vector<double>& radius) const;
+    // Replaces every contact and the totals: `dissipated` becomes the sum of the list's energies.
     void assign(const PairList& list);
     std::size_t memory_bytes() const;
 
@@ -148,9 +193,10 @@ public:
         for_each_array([&](auto& v) { v.insert(v.begin() + static_cast<long>(k), {}); });
     }
     void init_entry(std::size_t k, std::uint64_t pair, const ContactConfig& cfg);
-    double retired_dashpot(std::size_t k) const { return e_dashpot[k]; }
-    double retired_slip(std::size_t k) const { return e_slip[k]; }
-    double retired_break(std::size_t k) const { return e_break[k]; }
+    // A retired contact's energies are in the totals already (World::accumulate_retired).
+    double retired_dashpot(std::size_t) const { return 0.0; }
+    double retired_slip(std::size_t) const { return 0.0; }
+    double retired_break(std::size_t) const { return 0.0; }
 
     // Whether every contact's cn, cs, fdn and fds are +-0 (a model without dashpots, once its
     // stored dashpot forces are zero): the force stage may then leave the dashpot out
@@ -171,9 +217,9 @@ private:
     // the one list of the arrays, for both constnesses
     template <class Self, class F>
     static void each_array(Self& s, F& f) {
-        f(s.key), f(s.kn), f(s.ks), f(s.cn), f(s.cs), f(s.fn), f(s.fs), f(s.fdn), f(s.fds), f(s.e_dashpot);
-        f(s.e_slip), f(s.carried), f(s.carry_age), f(s.slipping), f(s.touching), f(s.bond);
-        f(s.pb_ten), f(s.pb_coh), f(s.pb_fn), f(s.pb_fs), f(s.pb_m), f(s.e_break);
+        f(s.key), f(s.kn), f(s.ks), f(s.cn), f(s.cs), f(s.fn), f(s.fs), f(s.fdn), f(s.fds);
+        f(s.carried), f(s.carry_age), f(s.slipping), f(s.touching), f(s.bond);
+        f(s.pb_ten), f(s.pb_coh), f(s.pb_fn), f(s.pb_fs), f(s.pb_m);
     }
 };
 

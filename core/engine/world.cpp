@@ -47,7 +47,7 @@ struct HotConfig {
            pb_inertia = 0.0, pb_ten = 0.0, pb_coh = 0.0, pb_tan_fa = 0.0, pb_mcf = 1.0;
 };
 struct HotState {
-    double fn, fs, fdn, fds, e_dashpot, e_slip;
+    double fn, fs, fdn, fds, e_dashpot, e_slip;  // the energies: of this step (the store keeps totals)
     BondState bond;
     bool slipping, touching;
     double pb_fn = 0.0, pb_fs = 0.0, pb_m = 0.0, e_break = 0.0;
@@ -192,7 +192,7 @@ void World::accumulate_retired(const List& list, std::size_t k) {
 // read index), and the new keys; pass 2 merges the new keys in from the back (the write index
 // never falls below the read index). The result is the same sorted list a merge into a fresh
 // buffer gives. The moves are planned first and then carried out array by array
-// (List::move_entries): the contact store has 22 arrays, and moving an entry across all of them
+// (List::move_entries): the contact store has 19 arrays, and moving an entry across all of them
 // at once touched 44 streams (scene (c) at 10 k disks: the rebuild went from below 1 % of the
 // step to 5 % when the store became arrays).
 template <class List, class Mix>
@@ -592,14 +592,13 @@ void World::detect() {
 namespace {
 
 // The kernel on contact c of store s with the geometry in slot k of the block: loads the
-// kernel's views, runs it, writes the state back. Returns the resultant. The bond's geometry is
-// derived in the block (contact_store.h).
+// kernel's views, runs it, writes the state back and adds the energy it dissipated to `e`.
+// Returns the resultant. The bond's geometry is derived in the block (contact_store.h).
 inline ContactResultant advance_contact(ContactStore& s, std::size_t c, const GeometryBlock& geo, std::size_t k,
-                                        const ContactKinematics& kin) {
+                                        const ContactKinematics& kin, StepEnergy& e) {
     const ModelConstants& model = s.model;
     HotConfig cfg{s.kn[c], s.ks[c], s.cn[c], s.cs[c], model.fric, model.dp_mode, model.lin_mode};
-    HotState st{s.fn[c], s.fs[c], s.fdn[c], s.fds[c], s.e_dashpot[c], s.e_slip[c], s.bond[c],
-                s.slipping[c] != 0, s.touching[c] != 0};
+    HotState st{s.fn[c], s.fs[c], s.fdn[c], s.fds[c], 0.0, 0.0, s.bond[c], s.slipping[c] != 0, s.touching[c] != 0};
     const bool bonded = s.bond[c] == BondState::bonded;
     if (bonded) {
         cfg.pb_kn_area = geo.pb_kn_area[k];
@@ -621,8 +620,8 @@ inline ContactResultant advance_contact(ContactStore& s, std::size_t c, const Ge
     s.fs[c] = st.fs;
     s.fdn[c] = st.fdn;
     s.fds[c] = st.fds;
-    s.e_dashpot[c] = st.e_dashpot;
-    s.e_slip[c] = st.e_slip;
+    e.dashpot += st.e_dashpot;
+    e.slip += st.e_slip;
     s.bond[c] = st.bond;
     s.slipping[c] = st.slipping ? 1 : 0;
     s.touching[c] = st.touching ? 1 : 0;
@@ -630,7 +629,7 @@ inline ContactResultant advance_contact(ContactStore& s, std::size_t c, const Ge
         s.pb_fn[c] = st.pb_fn;
         s.pb_fs[c] = st.pb_fs;
         s.pb_m[c] = st.pb_m;
-        if (r.broke) s.e_break[c] += st.e_break;  // st.e_break started at 0: exact
+        if (r.broke) e.bond_break += st.e_break;
     }
     return r;
 }
@@ -788,6 +787,7 @@ void World::prepare_force_stage(int team_asked, std::size_t n_blocks) {
         std::fill(bodies_.torque.begin(), bodies_.torque.end(), 0.0);
     }
     force_sums_cleared_ = false;
+    block_energy_.resize(n_blocks);  // each block sets its own
     if (team_asked > 1) {
         block_split(team_asked, n_blocks, split_);
         if (split_ != owner_split_ || force_owner_.size() != bodies_.size()) build_force_owners(split_);
@@ -839,10 +839,15 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
             gather_block_geometry(b, keys, c0, c1 - c0, dt, at_rest_, bond_stiffness, bonds, geo);
         }
         block_forces(geo, ContactArrays::of(store, c0), law, c1 - c0, dt, block_model, bonds, dashpots);
+        // the block's energy, in contact order; a local, not block_energy_[blk]: the sums' stores
+        // below might alias that, and each += went through memory (10 k lattice: 17 % slower)
+        StepEnergy energy;
         for (std::size_t c = c0; c < c1; ++c) {
             const std::size_t k = c - c0;
-            if (law.pass[k] == ForceBlock::open) continue;
+            if (law.pass[k] == ForceBlock::open) continue;  // dissipates nothing
             if (law.pass[k] == ForceBlock::steady) {
+                energy.dashpot += law.de_dashpot[k];
+                energy.slip += law.de_slip[k];
                 add(key_first(keys[c]), -law.fx[k], -law.fy[k], law.ti[k]);
                 add(key_second(keys[c]), law.fx[k], law.fy[k], law.tj[k]);
                 continue;
@@ -856,7 +861,7 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
             const bool was_touching = store.touching[c] != 0;
             const double fn_old = store.fn[c];
             const ContactKinematics kin{geo.gap[k], geo.d_dn[k], geo.d_ds[k], geo.d_theta[k], dt};
-            const ContactResultant r = advance_contact(store, c, geo, k, kin);
+            const ContactResultant r = advance_contact(store, c, geo, k, kin, energy);
             const bool switched = (store.touching[c] != 0) != was_touching;
             const Vec2 n{geo.nx[k], geo.ny[k]};
             if ((switched || store.carried[c] != 0.0f) && !at_rest_ && store.kn[c] > 0.0)
@@ -869,10 +874,19 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
             add(key_second(keys[c]), f2.x, f2.y, r2.cross(f2) + r.moment);
             if (r.broke) ++mine.broke;
         }
+        block_energy_[blk] = energy;
     }
 }
 
 void World::join_force_stage() {
+    // the blocks' energies in block order = contact order, whatever the team (contact_store.h)
+    StepEnergy step;
+    for (const StepEnergy& e : block_energy_) {
+        step.dashpot += e.dashpot;
+        step.slip += e.slip;
+        step.bond_break += e.bond_break;
+    }
+    contacts_.dissipated.add(step);
     // the seams, and the switched contacts, joined in thread order = contact order
     switched_.clear();
     n_seam_terms_ = 0;
@@ -1269,10 +1283,10 @@ EnergyLedger World::energy() const {
         }
         e.strain_linear += kernel::linear_strain_energy(cfg, st);
         e.strain_bond += kernel::bond_strain_energy(cfg, st);
-        e.dashpot += s.e_dashpot[c];
-        e.slip += s.e_slip[c];
-        e.bond_break += s.e_break[c];
     }
+    e.dashpot += s.dissipated.dashpot.value();
+    e.slip += s.dissipated.slip.value();
+    e.bond_break += s.dissipated.bond_break.value();
     for (std::size_t c = 0; c < wall_contacts_.size(); ++c) e.add_contact(wall_contacts_.config[c], wall_contacts_.state[c]);
     e.strain_linear += e_switch_pending_;
     e.dashpot += e_retired_dashpot_;
@@ -1290,7 +1304,7 @@ std::size_t World::memory_bytes() const {
     b.for_each_array([&](const auto& v) { n += bytes(v); });
     n += contacts_.memory_bytes();
     n += bytes(wall_contacts_.key) + bytes(wall_contacts_.config) + bytes(wall_contacts_.state);
-    n += bytes(switched_) + bytes(constrained_);
+    n += bytes(switched_) + bytes(constrained_) + bytes(block_energy_);
     for (const ForceScratch& s : scratch_) n += bytes(s.switched) + bytes(s.shared);
     n += bytes(candidates_) + bytes(fresh_) + bytes(force_owner_) + bytes(split_) + bytes(owner_split_);
     n += grid_.memory_bytes();

@@ -284,6 +284,9 @@ private:
         double busy_s = 0.0;  // [s] wall time of this thread's force loop in this step
     };
     std::vector<ForceScratch> scratch_;
+    // The energy each block of contacts dissipated in this step's force stage, booked into the
+    // store's totals in block order by join_force_stage.
+    std::vector<StepEnergy> block_energy_;
     // Per body, the force-stage thread that adds its contact forces directly, the first whose
     // range touches it (for the block split owner_split_; empty = not built since the contact
     // list changed); the others list theirs.

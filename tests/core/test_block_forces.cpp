@@ -61,8 +61,6 @@ void fill(Case& c, std::mt19937_64& rng, int lin_mode, int dp_mode) {
         s.fs[k] = s.touching[k] ? 1e3 * sym(rng) : 0.0;  // some beyond fric * fn: slip
         s.fdn[k] = 10.0 * sym(rng);
         s.fds[k] = 10.0 * sym(rng);
-        s.e_dashpot[k] = u(rng);
-        s.e_slip[k] = u(rng);
         s.slipping[k] = u(rng) < 0.3 ? 1 : 0;
         s.carried[k] = u(rng) < 0.1 ? static_cast<float>(1e-9 * sym(rng)) : 0.0f;
         s.carry_age[k] = 0;
@@ -120,7 +118,7 @@ bool has_intact_bond(const Case& c, std::size_t n) {
 }
 
 struct Tally {
-    std::size_t steady = 0, scalar = 0, open = 0, slipping = 0, broke = 0, switched = 0, mostly_open = 0;
+    std::size_t steady = 0, scalar = 0, open = 0, slipping = 0, slip_booked = 0, broke = 0, switched = 0, mostly_open = 0;
 };
 
 bool open_slot(const Case& c, std::size_t k) {
@@ -140,11 +138,10 @@ void expect_matches_kernel(const Case& before, const Case& after, const ForceBlo
         if (mostly_open) {
             ASSERT_EQ(f.pass[k], ForceBlock::scalar) << k;
             ASSERT_TRUE(same_bits(s1.fn[k], s0.fn[k])) << k;
-            ASSERT_TRUE(same_bits(s1.e_dashpot[k], s0.e_dashpot[k])) << k;
             continue;
         }
         if (open_slot(before, k)) {
-            // World::force_blocks' skip: linear forces zeroed, nothing else
+            // World::force_blocks' skip: linear forces zeroed, nothing else, nothing dissipated
             ASSERT_EQ(f.pass[k], ForceBlock::open) << k;
             ++t.open;
             EXPECT_EQ(s1.fn[k], 0.0);
@@ -152,8 +149,8 @@ void expect_matches_kernel(const Case& before, const Case& after, const ForceBlo
             EXPECT_EQ(s1.fdn[k], 0.0);
             EXPECT_EQ(s1.fds[k], 0.0);
             EXPECT_EQ(s1.slipping[k], 0);
-            EXPECT_TRUE(same_bits(s1.e_dashpot[k], s0.e_dashpot[k]));
-            EXPECT_TRUE(same_bits(s1.e_slip[k], s0.e_slip[k]));
+            EXPECT_EQ(f.de_dashpot[k], 0.0);
+            EXPECT_EQ(f.de_slip[k], 0.0);
             continue;
         }
         ContactState st = state_of(s0, k);
@@ -166,22 +163,27 @@ void expect_matches_kernel(const Case& before, const Case& after, const ForceBlo
         if (!regular) {
             ASSERT_EQ(f.pass[k], ForceBlock::scalar) << k;
             ++t.scalar;
-            // untouched, for the scalar kernel
+            // untouched, for the scalar kernel, which books its energy itself
             for (auto [a, b] : {std::pair{s1.fn[k], s0.fn[k]}, {s1.fs[k], s0.fs[k]}, {s1.fdn[k], s0.fdn[k]},
-                                {s1.fds[k], s0.fds[k]}, {s1.e_dashpot[k], s0.e_dashpot[k]},
-                                {s1.e_slip[k], s0.e_slip[k]}, {s1.pb_fn[k], s0.pb_fn[k]},
+                                {s1.fds[k], s0.fds[k]}, {s1.pb_fn[k], s0.pb_fn[k]},
                                 {s1.pb_fs[k], s0.pb_fs[k]}, {s1.pb_m[k], s0.pb_m[k]}})
                 ASSERT_TRUE(same_bits(a, b)) << k;
             ASSERT_EQ(s1.slipping[k], s0.slipping[k]) << k;
+            ASSERT_EQ(f.de_dashpot[k], 0.0) << k;
+            ASSERT_EQ(f.de_slip[k], 0.0) << k;
             continue;
         }
         ASSERT_EQ(f.pass[k], ForceBlock::steady) << k;
         ++t.steady;
         t.slipping += st.slipping ? 1 : 0;
         for (auto [a, b, what] : {std::tuple{s1.fn[k], st.fn, "fn"}, {s1.fs[k], st.fs, "fs"}, {s1.fdn[k], st.fdn, "fdn"},
-                                  {s1.fds[k], st.fds, "fds"}, {s1.e_dashpot[k], st.e_dashpot, "e_dashpot"},
-                                  {s1.e_slip[k], st.e_slip, "e_slip"}})
+                                  {s1.fds[k], st.fds, "fds"}})
             ASSERT_TRUE(same_bits(a, b)) << what << " at " << k << ": " << a << " vs " << b;
+        // the step's energies (the kernel's state started them at 0; equal as values: the kernel's
+        // 0 + -0 is +0, and a sum does not tell them apart)
+        ASSERT_EQ(f.de_dashpot[k], st.e_dashpot) << k;
+        ASSERT_EQ(f.de_slip[k], st.e_slip) << k;
+        t.slip_booked += f.de_slip[k] != 0.0 ? 1 : 0;
         ASSERT_EQ(s1.slipping[k] != 0, st.slipping) << k;
         if (bonded) {
             ASSERT_TRUE(same_bits(s1.pb_fn[k], st.pb_fn)) << k;
@@ -207,10 +209,10 @@ void expect_matches_kernel(const Case& before, const Case& after, const ForceBlo
 void expect_same_slot(const Case& full, const ForceBlock& ff, const Case& lean, const ForceBlock& fl, std::size_t k,
                       std::size_t& steady) {
     ASSERT_EQ(ff.pass[k], fl.pass[k]) << k;
-    for (auto [a, b] : {std::pair{full.store.fn[k], lean.store.fn[k]}, {full.store.fs[k], lean.store.fs[k]},
-                        {full.store.e_slip[k], lean.store.e_slip[k]}})
+    for (auto [a, b] : {std::pair{full.store.fn[k], lean.store.fn[k]}, {full.store.fs[k], lean.store.fs[k]}})
         ASSERT_TRUE(same_bits(a, b)) << k;
     ASSERT_EQ(full.store.slipping[k], lean.store.slipping[k]) << k;
+    ASSERT_EQ(ff.de_slip[k], fl.de_slip[k]) << k;
     if (ff.pass[k] != ForceBlock::steady) return;
     ++steady;
     for (auto [a, b] : {std::pair{ff.fx[k], fl.fx[k]}, {ff.fy[k], fl.fy[k]}, {ff.ti[k], fl.ti[k]}, {ff.tj[k], fl.tj[k]}})
@@ -240,6 +242,7 @@ TEST(BlockForces, SteadySlotsAreTheKernelBitForBitAndTheRestAreLeftToIt) {
     EXPECT_GT(t.steady, 10000u);
     EXPECT_GT(t.open, 1000u);
     EXPECT_GT(t.slipping, 1000u);
+    EXPECT_GT(t.slip_booked, 1000u);
     EXPECT_GT(t.broke, 100u);
     EXPECT_GT(t.switched, 1000u);
     EXPECT_GT(t.scalar, t.broke + t.switched / 2);
@@ -279,7 +282,6 @@ TEST(BlockForces, ABlockMostlyOfOpenSlotsIsLeftToTheScalarPath) {
     for (std::size_t k = 0; k < GeometryBlock::capacity; ++k) {
         ASSERT_EQ(f.pass[k], ForceBlock::scalar) << k;
         ASSERT_TRUE(same_bits(after.store.fn[k], before.store.fn[k])) << k;
-        ASSERT_TRUE(same_bits(after.store.e_dashpot[k], before.store.e_dashpot[k])) << k;
         ASSERT_EQ(after.store.slipping[k], before.store.slipping[k]) << k;
     }
 }
@@ -304,10 +306,12 @@ TEST(BlockForces, ABlockWithoutIntactBondsGivesTheSameBitsWithoutTheBondPass) {
         for (std::size_t k = 0; k < n; ++k) {
             ASSERT_NO_FATAL_FAILURE(expect_same_slot(full, ff, lean, fl, k, steady));
             for (auto [a, b] : {std::pair{full.store.fdn[k], lean.store.fdn[k]}, {full.store.fds[k], lean.store.fds[k]},
-                                {full.store.e_dashpot[k], lean.store.e_dashpot[k]},
                                 {lean.store.pb_fn[k], before.store.pb_fn[k]}, {lean.store.pb_fs[k], before.store.pb_fs[k]},
                                 {lean.store.pb_m[k], before.store.pb_m[k]}})
                 ASSERT_TRUE(same_bits(a, b)) << k;
+            if (ff.pass[k] == ForceBlock::steady) {
+                ASSERT_TRUE(same_bits(ff.de_dashpot[k], fl.de_dashpot[k])) << k;
+            }
         }
     }
     EXPECT_GT(steady, 1000u);
@@ -317,7 +321,7 @@ TEST(BlockForces, ABlockWithoutIntactBondsGivesTheSameBitsWithoutTheBondPass) {
 TEST(BlockForces, ABlockWithoutDashpotsGivesTheSameForcesWithoutTheDashpotPass) {
     // dashpots = false, for a block whose dashpot coefficients and forces are zero (a model with
     // beta_n = beta_s = 0): every slot's state, pass and force must be the full pass's, the
-    // dashpot forces zero and the dashpot energy as it was (the full pass adds +-0 to it).
+    // dashpot forces zero and no dashpot energy (the full pass books +-0).
     std::mt19937_64 rng(23);
     std::size_t steady = 0, bonded = 0;
     for (int round = 0; round < 40; ++round) {
@@ -336,11 +340,13 @@ TEST(BlockForces, ABlockWithoutDashpotsGivesTheSameForcesWithoutTheDashpotPass) 
         block_forces(lean.geo, ContactArrays::of(lean.store, 0), fl, n, lean.dt, lean.model, bonds, false);
         for (std::size_t k = 0; k < n; ++k) {
             ASSERT_NO_FATAL_FAILURE(expect_same_slot(full, ff, lean, fl, k, steady));
-            for (auto [a, b] : {std::pair{full.store.e_dashpot[k], lean.store.e_dashpot[k]},
-                                {lean.store.e_dashpot[k], before.store.e_dashpot[k]},
-                                {full.store.pb_fn[k], lean.store.pb_fn[k]}, {full.store.pb_fs[k], lean.store.pb_fs[k]},
+            for (auto [a, b] : {std::pair{full.store.pb_fn[k], lean.store.pb_fn[k]}, {full.store.pb_fs[k], lean.store.pb_fs[k]},
                                 {full.store.pb_m[k], lean.store.pb_m[k]}})
                 ASSERT_TRUE(same_bits(a, b)) << k;
+            if (ff.pass[k] == ForceBlock::steady) {
+                ASSERT_EQ(ff.de_dashpot[k], 0.0) << k;
+                ASSERT_EQ(fl.de_dashpot[k], 0.0) << k;
+            }
             ASSERT_EQ(full.store.fdn[k], 0.0) << k;  // +-0 in the full pass
             ASSERT_EQ(full.store.fds[k], 0.0) << k;
             ASSERT_TRUE(same_bits(lean.store.fdn[k], 0.0)) << k;  // not written

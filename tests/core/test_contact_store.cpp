@@ -81,9 +81,14 @@ TEST(ContactStore, BrokenBondKeepsItsStrengthAndItsEnergyAndStiffensNothing) {
     // the timestep stiffness is the linear spring's alone, as mixing computes it
     EXPECT_TRUE(same_bits(broken.dt_kn, dashpot_inflated(intact.kn, 0.3)));
     EXPECT_TRUE(same_bits(broken.dt_ks, dashpot_inflated(intact.ks, 0.2)));
-    EXPECT_GT(st.e_break, 0.0) << "the released strain energy is kept with the broken bond";
-    EXPECT_NEAR(w.energy().bond_break, st.e_break, 1e-15);
     EXPECT_GT(w.critical_timestep(), dt_intact) << "the bond's stiffness left the estimate";
+    // the released strain energy is in the store's total (not per contact), booked once
+    EXPECT_EQ(st.e_break, 0.0);
+    const double released = w.energy().bond_break;
+    EXPECT_GT(released, 0.0);
+    EXPECT_EQ(released, w.contacts().dissipated.bond_break.value());
+    for (int k = 0; k < 100; ++k) w.step(ctx);
+    EXPECT_EQ(w.energy().bond_break, released);
 }
 
 TEST(ContactStore, DashpotFreeOnceAModelWithoutDashpotsHasWrittenZeroDashpotForces) {

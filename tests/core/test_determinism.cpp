@@ -74,6 +74,14 @@ TEST(Determinism, OneAndTwoThreadsAreBitIdentical) {
     const World b = run_small(2);
     EXPECT_EQ(state_hash(a), state_hash(b));
     EXPECT_EQ(a.bond_counts().broken_tension, b.bond_counts().broken_tension);
+    // the dissipated energies, booked per block of contacts and added in block order
+    // (ContactStore::dissipated), whatever the split of the blocks among the threads
+    const EnergyLedger ea = a.energy(), eb = b.energy();
+    EXPECT_GT(ea.dashpot, 0.0);
+    EXPECT_GT(ea.slip, 0.0);
+    EXPECT_GT(ea.bond_break, 0.0);
+    for (auto [x, y] : {std::pair{ea.dashpot, eb.dashpot}, {ea.slip, eb.slip}, {ea.bond_break, eb.bond_break}})
+        EXPECT_EQ(std::memcmp(&x, &y, sizeof x), 0) << x << " vs " << y;
     // The run exercises the parallel force loop's per-thread lists of switched contacts: enough
     // contacts for the loop to split, and contacts switching or carrying a defect at the end.
     EXPECT_GT(a.contacts().size(), 8192u);

@@ -96,7 +96,7 @@ TEST(Energy, WallWorkIsBooked) {
 
 namespace {
 
-// The ledger's contact terms as the kernel's functions give them from each contact's
+// The ledger's strain terms as the kernel's functions give them from each contact's
 // configuration and state (World::energy computes the ball-ball ones from the store's arrays).
 EnergyLedger contact_terms_by_kernel(const World& w) {
     EnergyLedger e;
@@ -108,28 +108,62 @@ EnergyLedger contact_terms_by_kernel(const World& w) {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-}  // namespace
-
-TEST(Energy, ContactTermsFromTheArraysAreTheKernelsBitForBit) {
-    // A vibrating bonded lattice with dashpots (every contact closed and bonded: no switching
-    // defect pending, so the linear strain term is the contacts' alone).
+// A vibrating bonded lattice with dashpots (every contact closed and bonded: no switching
+// defect pending, so the linear strain term is the contacts' alone).
+CustomDef vibrating_lattice() {
     CustomDef d = bonded_lattice(12, 12, r, 1e-3, 0.05, 5);
     d.model.linear.dp_nratio = 0.1;
     d.model.linear.dp_sratio = 0.05;
     d.model.linear.fric = 0.3;
     d.model.linear.kratio = 1.5;  // k_s != k_n and the bond's too: each term of its own
     d.model.bond.pb_kratio = 2.0;
-    World w = build_world(d);
+    return d;
+}
+
+}  // namespace
+
+TEST(Energy, ContactTermsFromTheArraysAreTheKernelsBitForBit) {
+    World w = build_world(vibrating_lattice());
     RunContext ctx;
     w.run(300, ctx);
     const EnergyLedger got = w.energy(), want = contact_terms_by_kernel(w);
     EXPECT_GT(want.strain_bond, 0.0);
     EXPECT_GT(want.strain_linear, 0.0);
-    EXPECT_GT(want.dashpot, 0.0);
     EXPECT_TRUE(same_bits(got.strain_linear, want.strain_linear)) << got.strain_linear << " vs " << want.strain_linear;
     EXPECT_TRUE(same_bits(got.strain_bond, want.strain_bond)) << got.strain_bond << " vs " << want.strain_bond;
-    EXPECT_TRUE(same_bits(got.dashpot, want.dashpot));
-    EXPECT_TRUE(same_bits(got.slip, want.slip));
+    // the store keeps the dissipated energies as totals only (contact_store.h)
+    EXPECT_EQ(want.dashpot, 0.0);
+    EXPECT_GT(got.dashpot, 0.0);
+}
+
+TEST(Energy, DashpotTotalIsTheTrapezoidWorkOfEveryContactAtEveryStep) {
+    // The store books the dashpots' energy per block and step (World::contact_forces). An
+    // independent reference from the stored forces alone: a bonded contact's dashpot force is
+    // f_dn = c_n d_dn / dt, so d_dn = f_dn dt / c_n, and its step's energy is the trapezoid
+    // 1/2 (f_old + f_new) d over both components (physics.md §1.2). Summed over every contact and
+    // step it must match the total to round-off (a relative 1e-12; a block booked twice or not at
+    // all moves it by its share, about 1 % here).
+    World w = build_world(vibrating_lattice());
+    RunContext ctx;
+    w.run(50, ctx);
+    const ContactStore& s = w.contacts();
+    const std::vector<std::uint64_t> keys = s.key;
+    const double e0 = w.energy().dashpot;
+    const double dt = w.timestep();
+    double reference = 0.0;
+    for (int step = 0; step < 300; ++step) {
+        const std::vector<double> fdn0 = s.fdn, fds0 = s.fds;
+        w.step(ctx);
+        ASSERT_EQ(s.key, keys) << "the contact list must stay as it is for the reference";
+        for (std::size_t c = 0; c < s.size(); ++c) {
+            ASSERT_EQ(s.bond[c], BondState::bonded);
+            const double d_dn = s.fdn[c] * dt / s.cn[c], d_ds = -s.fds[c] * dt / s.cs[c];
+            reference += 0.5 * ((fdn0[c] + s.fdn[c]) * d_dn - (fds0[c] + s.fds[c]) * d_ds);
+        }
+    }
+    const double booked = w.energy().dashpot - e0;
+    EXPECT_GT(reference, 0.0);
+    EXPECT_NEAR(booked, reference, 1e-12 * reference);
 }
 
 TEST(Energy, BrokenBondTermsFromTheArraysAreTheKernels) {
@@ -139,6 +173,8 @@ TEST(Energy, BrokenBondTermsFromTheArraysAreTheKernels) {
     d.model.bond.pb_ten = d.model.bond.pb_coh = 5.5e7;
     d.model.linear.dp_nratio = 0.05;
     World w = build_world(d);
+    const double input = w.energy().stored();
+    const double balance0 = w.energy().balance();
     RunContext ctx;
     w.run(400, ctx);
     std::size_t broken = 0, intact = 0;
@@ -149,8 +185,12 @@ TEST(Energy, BrokenBondTermsFromTheArraysAreTheKernels) {
     ASSERT_GT(broken, 0u);
     ASSERT_GT(intact, 0u);
     const EnergyLedger got = w.energy(), want = contact_terms_by_kernel(w);
-    EXPECT_GT(want.bond_break, 0.0);
     EXPECT_TRUE(same_bits(got.strain_bond, want.strain_bond)) << got.strain_bond << " vs " << want.strain_bond;
-    EXPECT_TRUE(same_bits(got.bond_break, want.bond_break));
-    EXPECT_TRUE(same_bits(got.dashpot, want.dashpot));
+    // The released energy is in the store's total (a third of the input here), and it closes the
+    // ledger: what is left is the switching defect of contacts opening from half a radius of
+    // overlap (1.5 % of the input, 5 % of the released energy); without the released energy, or
+    // with it booked twice, the residual would be the whole of it.
+    EXPECT_EQ(want.bond_break, 0.0);
+    EXPECT_GT(got.bond_break, 0.2 * input);
+    EXPECT_LT(std::abs(got.balance() - balance0), 0.1 * got.bond_break);
 }
