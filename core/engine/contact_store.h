@@ -14,8 +14,8 @@
 // - The energies the contacts dissipate (dashpots, slip, broken bonds) are totals over the
 //   store, not per contact: the ledger only ever needs their sum, and a per-contact running sum
 //   was 24 B per contact, 16 of them read and written by every step (scene (a), 100 k disks, 1
-//   thread: the step without that traffic ran 1.50 -> 1.71e7 particle-steps/s, interleaved
-//   runs, 2026-12-22). The force stage books each block's energy per step, and the blocks are
+//   thread: 1.57 -> 1.70e7 particle-steps/s without that traffic, 4 interleaved rounds,
+//   2026-12-22; 656 -> 584 B per disk). The force stage books each block's energy per step, and the blocks are
 //   added in block order (World::contact_forces), so the totals do not depend on the thread
 //   count. The exchange form's per-contact energies are booked by assign() and are zero in
 //   state(): a specimen carries its contacts' forces, not their history of dissipation.
