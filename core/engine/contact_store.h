@@ -15,9 +15,9 @@
 //   store, not per contact: the ledger only ever needs their sum, and a per-contact running sum
 //   was 24 B per contact, 16 of them read and written by every step (scene (a), 100 k disks, 1
 //   thread: 1.57 -> 1.70e7 particle-steps/s without that traffic, 4 interleaved rounds,
-//   2026-12-22; 656 -> 584 B per disk). The force stage books each block's energy per step, and the blocks are
-//   added in block order (World::contact_forces), so the totals do not depend on the thread
-//   count. The exchange form's per-contact energies are booked by assign() and are zero in
+//   2026-12-22; 656 -> 585 B per disk). The force stage books each block's energy per step,
+//   and the blocks are added in block order (World::join_force_stage), so the totals do not
+//   depend on the thread count. The exchange form's per-contact energies are booked by assign() and are zero in
 //   state(): a specimen carries its contacts' forces, not their history of dissipation.
 // - Why arrays: the force law runs vectorised over a block of contacts (block_forces.h), and
 //   reads and writes these arrays with vector loads and stores. With one 96-byte record per
@@ -66,7 +66,6 @@ struct PairList {
     std::vector<ContactConfig> config;
     std::vector<ContactState> state;
     std::size_t size() const { return key.size(); }
-    // Removes every contact; what they dissipated stays in `dissipated`.
     void clear() { key.clear(); config.clear(); state.clear(); }
     // list maintenance (World's merge of neighbour candidates)
     bool bonded(std::size_t k) const { return state[k].bond == BondState::bonded; }
