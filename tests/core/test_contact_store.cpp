@@ -64,7 +64,7 @@ TEST(ContactStore, DerivedBondConfigurationIsTheMixedOneBitForBit) {
     EXPECT_EQ(w.contacts().state(0).bond, BondState::bonded);
 }
 
-TEST(ContactStore, BrokenBondKeepsItsStrengthAndItsEnergyAndStiffensNothing) {
+TEST(ContactStore, BrokenBondKeepsItsStrengthBooksItsEnergyOnceAndStiffensNothing) {
     World w = bonded_pair();
     const ContactConfig intact = w.contact_config(0);
     const double dt_intact = w.critical_timestep();

@@ -137,12 +137,12 @@ TEST(Energy, ContactTermsFromTheArraysAreTheKernelsBitForBit) {
 }
 
 TEST(Energy, DashpotTotalIsTheTrapezoidWorkOfEveryContactAtEveryStep) {
-    // The store books the dashpots' energy per block and step (World::contact_forces). An
+    // The store books the dashpots' energy per block and step (World::join_force_stage). An
     // independent reference from the stored forces alone: a bonded contact's dashpot force is
     // f_dn = c_n d_dn / dt, so d_dn = f_dn dt / c_n, and its step's energy is the trapezoid
     // 1/2 (f_old + f_new) d over both components (physics.md §1.2). Summed over every contact and
     // step it must match the total to round-off (a relative 1e-12; a block booked twice or not at
-    // all moves it by its share, about 1 % here).
+    // all moves it by its share: this lattice's ~400 contacts are 4 blocks).
     World w = build_world(vibrating_lattice());
     RunContext ctx;
     w.run(50, ctx);
