@@ -165,28 +165,18 @@ struct BondGeometry {
     double ks_area;     // [N/m] kbar_s Abar
     double kn_inertia;  // [N m/rad] kbar_n Ibar
 };
+// UnitKratio: the caller knows pb_kratio is 1 (the paper's), and kbar_s is kbar_n without the
+// division (x / 1.0 is x: the same bits; the vectorised geometry is short of divisions).
+template <bool UnitKratio = false>
 inline BondGeometry bond_geometry(double pb_rmul, double pb_emod, double pb_kratio, double r1, double r2) {
     BondGeometry g;
     g.radius = pb_rmul * (r2 < r1 ? r2 : r1);
     const double kbar_n = pb_emod / (r1 + r2);  // [Pa/m]
-    const double kbar_s = kbar_n / pb_kratio;
+    const double kbar_s = UnitKratio ? kbar_n : kbar_n / pb_kratio;
     g.area = 2.0 * g.radius;
     g.inertia = 2.0 / 3.0 * g.radius * g.radius * g.radius;
     g.kn_area = kbar_n * g.area;
     g.ks_area = kbar_s * g.area;
-    g.kn_inertia = kbar_n * g.inertia;
-    return g;
-}
-
-// bond_geometry with pb_kratio = 1, without its division (x / 1.0 is x): the same bits.
-inline BondGeometry bond_geometry_unit_kratio(double pb_rmul, double pb_emod, double r1, double r2) {
-    BondGeometry g;
-    g.radius = pb_rmul * (r2 < r1 ? r2 : r1);
-    const double kbar_n = pb_emod / (r1 + r2);  // [Pa/m]
-    g.area = 2.0 * g.radius;
-    g.inertia = 2.0 / 3.0 * g.radius * g.radius * g.radius;
-    g.kn_area = kbar_n * g.area;
-    g.ks_area = kbar_n * g.area;
     g.kn_inertia = kbar_n * g.inertia;
     return g;
 }

@@ -51,8 +51,7 @@ template <bool Bonds, bool UnitKratio = false>
     g.d_ds[k] = d_ds;
     g.d_theta[k] = d_theta;
     if constexpr (!Bonds) return;
-    const BondGeometry pb = UnitKratio ? bond_geometry_unit_kratio(bond.pb_rmul, bond.pb_emod, ri, rj)
-                                       : bond_geometry(bond.pb_rmul, bond.pb_emod, bond.pb_kratio, ri, rj);
+    const BondGeometry pb = bond_geometry<UnitKratio>(bond.pb_rmul, bond.pb_emod, bond.pb_kratio, ri, rj);
     g.pb_radius[k] = pb.radius;
     g.pb_inertia[k] = pb.inertia;
     g.pb_kn_area[k] = pb.kn_area;

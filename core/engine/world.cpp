@@ -1260,7 +1260,7 @@ EnergyLedger World::energy() const {
         e.local_damping += b.e_local[i];
     }
     // The ball-ball contacts from the store's arrays, through the kernel's strain energies: the
-    // same terms as e.add_contact(config(c), state(c)), without building either (the UCS takes
+    // same strain terms as e.add_contact(config(c), state(c)), without building either (the UCS takes
     // this ledger at every sample up to its peak: 2 % of the paper UCS went to building them).
     struct StrainConfig {
         double kn, ks, pb_kn_area = 0.0, pb_ks_area = 0.0, pb_kn_inertia = 0.0;
@@ -1284,6 +1284,7 @@ EnergyLedger World::energy() const {
         e.strain_linear += kernel::linear_strain_energy(cfg, st);
         e.strain_bond += kernel::bond_strain_energy(cfg, st);
     }
+    // what they dissipated: the store's totals (contact_store.h)
     e.dashpot += s.dissipated.dashpot.value();
     e.slip += s.dissipated.slip.value();
     e.bond_break += s.dissipated.bond_break.value();
