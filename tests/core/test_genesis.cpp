@@ -73,9 +73,10 @@ std::uint64_t specimen_hash(const Specimen& s) {
 
 // Set from the printed values when genesis or the engine changes on purpose (STYLE §11); the
 // refactor of Genesis::place into stages (draw_radii, scatter_disks, add_vessel) kept them.
-// Changed with genesis_version 4 (switching defects given up after 16 steps).
-constexpr std::uint64_t kTinyHash = 518567920512209479ull;
-constexpr std::uint64_t kTinyPeriodicHash = 6066869189493602602ull;
+// Changed with genesis_version 4 (switching defects given up after 16 steps) and 5 (reciprocals
+// in the contact normal and the dashpots).
+constexpr std::uint64_t kTinyHash = 13180713496738649539ull;
+constexpr std::uint64_t kTinyPeriodicHash = 8318369523230761774ull;
 
 }  // namespace
 

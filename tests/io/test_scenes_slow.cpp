@@ -71,24 +71,19 @@ TEST(StripCalibrate, RecoversTheDampingRatioThatMadeTheTarget) {
 }
 
 TEST(StripCalibrate, TargetOutsideTheModelsRangeIsUnreachableNotAnError) {
-    // A target of 1e-5 by Eq. 2.12 lies outside what the fast strip can give: either below its
-    // eta_0 (the dashpots can only add loss: one run, the reason names eta_0) or, where the
-    // strip's eta_0 comes out below zero (superposition of incident and reflected waves at
-    // lambda = 8 model lengths; seed 1 with this round's engine and genesis gives -0.07 %),
-    // above what dp_nratio = beta_max reaches (two runs, the reason says dashpots alone cannot
-    // supply it). Which one holds is read from the beta_n = 0 run in the history.
-    const json r = run("calibrate", {{"fidelity", "fast"}, {"eta_target", 1e-5}, {"measure", "energy"}});
+    // A target of 50 % energy loss by Eq. 2.12 is beyond what the fast strip gives at
+    // dp_nratio = beta_max = 1 (1.7e-4 and 7.5e-4 on two realisations of the specimen). The beta_n = 0
+    // run, then the beta_max run, and the verdict that dashpots alone cannot supply it. (The
+    // other verdict, a target below eta_0, is decided by the first run alone; the fast strip's
+    // eta_0 is within +-6e-4 of zero and its sign follows the specimen's realisation, so that
+    // branch is tested on a model with a known eta_0: test_sweep_calibrate.cpp, test_plans.cpp.)
+    const json r = run("calibrate", {{"fidelity", "fast"}, {"eta_target", 0.5}, {"measure", "energy"}});
     EXPECT_EQ(r["status"], "unreachable") << r.dump();
-    ASSERT_FALSE(r["history"].empty());
+    ASSERT_EQ(r["history"].size(), 2u) << r.dump();
     EXPECT_EQ(r["history"][0]["dp_nratio"], 0.0);
-    const double eta0 = r["history"][0]["eta"].get<double>();
+    EXPECT_EQ(r["history"][1]["dp_nratio"], 1.0);
+    EXPECT_LT(r["history"][1]["eta"].get<double>(), 0.5);
+    EXPECT_EQ(r["iterations"], 2);
     const std::string reason = r["reason"].get<std::string>();
-    if (eta0 > 1e-5) {
-        EXPECT_NE(reason.find("eta_0"), std::string::npos) << reason;
-        EXPECT_EQ(r["iterations"], 1);
-    } else {
-        EXPECT_NE(reason.find("does not reach the target"), std::string::npos) << reason;
-        EXPECT_EQ(r["iterations"], 2);
-        EXPECT_LT(r["history"][1]["eta"].get<double>(), 1e-5);
-    }
+    EXPECT_NE(reason.find("does not reach the target"), std::string::npos) << reason;
 }
