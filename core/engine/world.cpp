@@ -7,6 +7,7 @@
 #include <memory>
 #include <numbers>
 #include <sstream>
+#include <type_traits>
 
 #include "core/engine/block_forces.h"
 #include "core/engine/body_update.h"
@@ -639,19 +640,19 @@ inline bool any_intact_bond(const BondState* bond, std::size_t n) {
     return any != 0;
 }
 
-// Contacts per block of the force stage: the geometry of a block (pair_geometry.h, 184 B per
-// contact) stays in L1 between the two passes.
+// Contacts per block of the force stage: the geometry of a block (pair_geometry.h, 176 B per
+// contact) stays in L1 between the passes.
 constexpr std::size_t force_block = GeometryBlock::capacity;
 
 }  // namespace
 
 void World::contact_forces(int threads) {
-    // Passes per block of contacts. The geometry (two square roots, three divisions, the
-    // contact point's velocities) runs vectorised over the block (pair_geometry.h), then the
-    // force law of the contacts in steady state, vectorised too (block_forces.h), then contact by
-    // contact the sums and the scalar kernel for the rest (switching, breaking); the arithmetic
-    // of each contact is the one of a single scalar pass, in the same order, so the result is
-    // bit-identical.
+    // Passes per block of contacts. The geometry (two square roots, two divisions, a third for a
+    // bond, the contact point's velocities) runs vectorised over the block (pair_geometry.h), then the force law
+    // of the contacts in steady state, vectorised too (block_forces.h), then contact by contact
+    // the scalar kernel for the rest (switching, breaking), then the sums of every slot's force
+    // in contact order; the arithmetic of each contact is the one of a single scalar pass, in
+    // the same order, so the result is bit-identical.
     //
     // Sums per body (design note). Each contact adds its force to its two bodies as soon as it
     // is computed, contact by contact: so a body's sum is the fold of its contacts' terms in
@@ -837,29 +838,24 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
             gather_block_geometry(b, keys, c0, c1 - c0, dt, at_rest_, bond_stiffness, bonds, geo);
         }
         block_forces(geo, ContactArrays::of(store, c0), law, c1 - c0, dt, block_model, bonds, dashpots);
-        // the block's energy, in contact order; a local, not block_energy_[blk]: the sums' stores
-        // below might alias that, and each += went through memory (10 k lattice: 17 % slower)
-        StepEnergy energy;
+        // The slots the vectorised pass left (ForceBlock::scalar), contact by contact: the kernel
+        // and the switching records; their force, torques and energy go to the block's arrays,
+        // as the steady slots' did. An open one that stays open is marked open.
+        double bond_break = 0.0;
         for (std::size_t c = c0; c < c1; ++c) {
             const std::size_t k = c - c0;
-            if (law.pass[k] == ForceBlock::open) continue;  // dissipates nothing
-            if (law.pass[k] == ForceBlock::steady) {
-                energy.dashpot += law.de_dashpot[k];
-                energy.slip += law.de_slip[k];
-                add(key_first(keys[c]), -law.fx[k], -law.fy[k], law.ti[k]);
-                add(key_second(keys[c]), law.fx[k], law.fy[k], law.tj[k]);
-                continue;
-            }
-            // the rest (ForceBlock::scalar), contact by contact
+            if (law.pass[k] != ForceBlock::scalar) continue;
             if (geo.gap[k] > 0.0 && store.bond[c] != BondState::bonded && store.touching[c] == 0) {
                 store.fn[c] = store.fs[c] = store.fdn[c] = store.fds[c] = 0.0;
                 store.slipping[c] = 0;
+                law.pass[k] = ForceBlock::open;
                 continue;
             }
             const bool was_touching = store.touching[c] != 0;
             const double fn_old = store.fn[c];
             const ContactKinematics kin{geo.gap[k], geo.d_dn[k], geo.d_ds[k], geo.d_theta[k], dt};
-            const ContactResultant r = advance_contact(store, c, geo, k, kin, energy);
+            StepEnergy slot_energy;
+            const ContactResultant r = advance_contact(store, c, geo, k, kin, slot_energy);
             const bool switched = (store.touching[c] != 0) != was_touching;
             const Vec2 n{geo.nx[k], geo.ny[k]};
             if ((switched || store.carried[c] != 0.0f) && !at_rest_ && store.kn[c] > 0.0)
@@ -868,10 +864,47 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
             const Vec2 r1{geo.r1x[k], geo.r1y[k]};
             const Vec2 r2 = r1 - Vec2{geo.dx[k], geo.dy[k]};  // x_c - x_j
             const Vec2 f2 = n * r.fn + tangent * r.fs;
-            add(key_first(keys[c]), -f2.x, -f2.y, -r1.cross(f2) - r.moment);
-            add(key_second(keys[c]), f2.x, f2.y, r2.cross(f2) + r.moment);
+            law.fx[k] = f2.x;
+            law.fy[k] = f2.y;
+            law.ti[k] = -r1.cross(f2) - r.moment;
+            law.tj[k] = r2.cross(f2) + r.moment;
+            // 0 + x is x but for x = -0, and the block's sums below start at +0 and cannot
+            // become -0: adding the slot's terms through this local gives the same bits
+            law.de_dashpot[k] = slot_energy.dashpot;
+            law.de_slip[k] = slot_energy.slip;
+            bond_break += slot_energy.bond_break;
             if (r.broke) ++mine.broke;
         }
+        // The sums, in contact order, in a loop without calls on one thread (x86-64 has no
+        // callee-saved vector registers: with the kernel's calls in this loop, the block's
+        // energy went through the stack at every slot, 8 % of the loop). A local, not
+        // block_energy_[blk]: the sums' stores might alias that (10 k lattice: 17 % slower).
+        StepEnergy energy;
+        energy.bond_break = bond_break;
+        auto sum_block = [&](auto seams) {
+            for (std::size_t c = c0; c < c1; ++c) {
+                const std::size_t k = c - c0;
+                if (law.pass[k] == ForceBlock::open) continue;  // no force, dissipates nothing
+                energy.dashpot += law.de_dashpot[k];
+                energy.slip += law.de_slip[k];
+                const std::uint32_t i = key_first(keys[c]), j = key_second(keys[c]);
+                if constexpr (decltype(seams)::value) {
+                    add(i, -law.fx[k], -law.fy[k], law.ti[k]);
+                    add(j, law.fx[k], law.fy[k], law.tj[k]);
+                } else {
+                    sums.fx[i] += -law.fx[k];
+                    sums.fy[i] += -law.fy[k];
+                    sums.torque[i] += law.ti[k];
+                    sums.fx[j] += law.fx[k];
+                    sums.fy[j] += law.fy[k];
+                    sums.torque[j] += law.tj[k];
+                }
+            }
+        };
+        if (owned)
+            sum_block(std::true_type{});
+        else
+            sum_block(std::false_type{});
         block_energy_[blk] = energy;
     }
 }
