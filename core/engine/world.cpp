@@ -647,12 +647,12 @@ constexpr std::size_t force_block = GeometryBlock::capacity;
 }  // namespace
 
 void World::contact_forces(int threads) {
-    // Passes per block of contacts. The geometry (two square roots, two divisions, a third for a
-    // bond, the contact point's velocities) runs vectorised over the block (pair_geometry.h), then the force law
-    // of the contacts in steady state, vectorised too (block_forces.h), then contact by contact
-    // the scalar kernel for the rest (switching, breaking), then the sums of every slot's force
-    // in contact order; the arithmetic of each contact is the one of a single scalar pass, in
-    // the same order, so the result is bit-identical.
+    // Passes per block of contacts. The geometry (two square roots, two divisions, a third for
+    // a bond, the contact point's velocities) runs vectorised over the block (pair_geometry.h),
+    // then the force law of the contacts in steady state, vectorised too (block_forces.h), then
+    // contact by contact the scalar kernel for the rest (switching, breaking), then the sums of
+    // every slot's force in contact order; the arithmetic of each contact is the one of a single
+    // scalar pass, in the same order, so the result is bit-identical.
     //
     // Sums per body (design note). Each contact adds its force to its two bodies as soon as it
     // is computed, contact by contact: so a body's sum is the fold of its contacts' terms in
