@@ -26,7 +26,6 @@ struct Bodies {
     // warm state
     std::vector<double> mass;          // [kg] (m = rho pi R^2 t, t = 1 m)
     std::vector<double> inertia;       // [kg m^2] (I = m R^2 / 2)
-    std::vector<double> theta;         // [rad] accumulated rotation
     std::vector<double> local_damping; // [-] alpha
     std::vector<std::uint8_t> fixed;   // Dof mask
     std::vector<double> x_ref, y_ref;  // [m] positions at the last neighbour-list build
@@ -40,8 +39,8 @@ struct Bodies {
     template <class F>
     void for_each_array(F&& f) {
         for (auto* v : {&x, &y, &vx, &vy, &omega, &fx, &fy, &torque, &dfx, &dfy, &dtorque, &radius,
-                        &inv_mass, &inv_inertia, &mass, &inertia, &theta, &local_damping, &x_ref,
-                        &y_ref, &e_local})
+                        &inv_mass, &inv_inertia, &mass, &inertia, &local_damping, &x_ref, &y_ref,
+                        &e_local})
             f(*v);
         f(fixed);
     }

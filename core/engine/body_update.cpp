@@ -36,7 +36,6 @@ double verlet_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
     double* __restrict omega = b.omega.data();
     double* __restrict x = b.x.data();
     double* __restrict y = b.y.data();
-    double* __restrict theta = b.theta.data();
     double* __restrict fx = b.fx.data();
     double* __restrict fy = b.fy.data();
     double* __restrict tq = b.torque.data();
@@ -71,7 +70,6 @@ double verlet_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
             const double ny = y[i] + dt * nvy;
             x[i] = nx;
             y[i] = ny;
-            theta[i] = theta[i] + dt * nw;
             const double ddx = nx - x_ref[i];
             const double ddy = ny - y_ref[i];
             max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);

@@ -17,8 +17,9 @@
 namespace demcal {
 
 // The leapfrog update of bodies [i0, i1) of a non-periodic world over dt [s]: velocities of the
-// free degrees of freedom from the forces (contact + local damping), then positions and
-// rotations. Returns the largest squared displacement [m^2] of those bodies since the last
+// free degrees of freedom from the forces (contact + local damping), then positions (the
+// rotation angle is not kept: nothing reads it, and the bond moments use the increments
+// omega dt). Returns the largest squared displacement [m^2] of those bodies since the last
 // neighbour-list build (0 for an empty range). The forces it used (fx, fy, torque) are left at +0:
 // the next force stage adds its terms to them, and clearing them here, in each thread's range,
 // spares that stage a serial pass over three arrays (1.6 % of a 31 400-disk genesis).

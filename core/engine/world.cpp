@@ -569,7 +569,6 @@ void World::integrate(int threads) {
             b.fx[i] = b.fy[i] = b.torque[i] = 0.0;  // as verlet_bodies: the next stage sums from +0
             b.x[i] += dt * b.vx[i];
             b.y[i] += dt * b.vy[i];
-            b.theta[i] += dt * b.omega[i];
             if (b.x[i] < lo || b.x[i] >= lo + period) b.x[i] -= period * std::floor((b.x[i] - lo) / period);
             const double ddx = min_image(b.x[i] - b.x_ref[i], period);
             const double ddy = b.y[i] - b.y_ref[i];

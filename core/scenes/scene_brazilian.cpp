@@ -32,7 +32,6 @@ void copy_body(const Bodies& from, std::uint32_t i, Bodies& to) {
     to.inertia[k] = from.inertia[i];
     to.inv_mass[k] = from.inv_mass[i];
     to.inv_inertia[k] = from.inv_inertia[i];
-    to.theta[k] = from.theta[i];
     to.local_damping[k] = from.local_damping[i];
     to.fixed[k] = from.fixed[i];
 }

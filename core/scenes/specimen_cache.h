@@ -28,7 +28,8 @@ namespace demcal {
 //    switch_corrections): every specimen's settling changes.
 // 5: the contact normal and the dashpot forces from reciprocals (1/dist, 1/dt; contact_kernel.h):
 //    every force changes within an ulp, and so does every packing.
-inline constexpr std::uint32_t genesis_version = 5;
+// 6: the bodies' accumulated rotation (read by nothing) is gone from the file's body arrays.
+inline constexpr std::uint32_t genesis_version = 6;
 
 std::string specimen_cache_key(const SpecimenDef& def);
 std::string serialize_specimen(const Specimen& s, const std::string& key);

@@ -36,7 +36,6 @@ Bodies random_bodies(std::size_t n, std::uint64_t seed) {
         b.e_local[id] = (i % 2 == 0) ? 0.0 : u(rng);  // from 0, the new term's every bit shows
         b.x_ref[id] = b.x[id] + 1e-4 * u(rng);
         b.y_ref[id] = b.y[id] + 1e-4 * u(rng);
-        b.theta[id] = u(rng);
     }
     return b;
 }
@@ -51,7 +50,6 @@ double scalar_verlet(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
         if (!(fixed & dof_rot)) b.omega[i] += dt * (b.torque[i] + b.dtorque[i]) * b.inv_inertia[i];
         b.x[i] += dt * b.vx[i];
         b.y[i] += dt * b.vy[i];
-        b.theta[i] += dt * b.omega[i];
         const double ddx = b.x[i] - b.x_ref[i];
         const double ddy = b.y[i] - b.y_ref[i];
         b.fx[i] = b.fy[i] = b.torque[i] = 0.0;  // used: the next stage sums from +0
@@ -93,7 +91,6 @@ void expect_same_bodies(const Bodies& a, const Bodies& b) {
     EXPECT_TRUE(same_bits(a.omega, b.omega));
     EXPECT_TRUE(same_bits(a.x, b.x));
     EXPECT_TRUE(same_bits(a.y, b.y));
-    EXPECT_TRUE(same_bits(a.theta, b.theta));
     EXPECT_TRUE(same_bits(a.fx, b.fx));
     EXPECT_TRUE(same_bits(a.fy, b.fy));
     EXPECT_TRUE(same_bits(a.torque, b.torque));
