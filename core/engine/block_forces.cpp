@@ -48,12 +48,12 @@ struct DashpotLane {
 // update_dashpots: active = 1 for a bonded slot and for a closed one; an open unbonded one has
 // none.
 [[gnu::always_inline]] inline DashpotLane dashpot_lane(bool now, bool bonded, const LinearLane& lin, double d_dn,
-                                                       double d_ds, double inv_dt, double cn, double cs,
+                                                       double d_ds, double dt, double cn, double cs,
                                                        double fdn_old, double fds_old, const Flags& m) {
     const bool dashpots = bonded | now;
     const double active = 1.0;
-    const double fdn_rate = active * cn * d_dn * inv_dt;
-    const double fds_rate = -active * cs * d_ds * inv_dt;
+    const double fdn_rate = active * cn * d_dn / dt;
+    const double fds_rate = -active * cs * d_ds / dt;
     const double fdn_clipped = m.dp_no_tension & !bonded & (lin.fn + fdn_rate < 0.0) ? -lin.fn : fdn_rate;
     const double fds_clipped = m.dp_no_slip_shear & lin.slipping ? 0.0 : fds_rate;
     const double de_dashpot_active = 0.5 * ((fdn_old + fdn_clipped) * d_dn - (fds_old + fds_clipped) * d_ds);
@@ -73,11 +73,12 @@ struct BondLane {
     const double pb_fn = pb_fn_old + g.pb_kn_area[k] * d_dn;
     const double pb_fs = pb_fs_old - g.pb_ks_area[k] * d_ds;
     const double pb_m = pb_m_old - g.pb_kn_inertia[k] * d_theta;
-    const kernel::BondSection section = kernel::bond_section(g.pb_radius[k]);
-    const double sigma = kernel::bond_tensile_stress(pb_fn, pb_m, mcf, section);
-    const double sigma_axial = -pb_fn * section.inv_area;
+    const double radius = g.pb_radius[k];
+    const double area = 2.0 * radius;
+    const double sigma = -pb_fn / area + mcf * std::abs(pb_m) * radius / g.pb_inertia[k];
+    const double sigma_axial = -pb_fn / area;
     const double tau_c = coh - sigma_axial * tan_fa;
-    const bool breaks = (sigma >= ten) | (kernel::bond_shear_stress(pb_fs, section) >= tau_c);
+    const bool breaks = (sigma >= ten) | (std::abs(pb_fs) / area >= tau_c);
     return {pb_fn, pb_fs, pb_m, breaks};
 }
 
@@ -112,7 +113,7 @@ bool mostly_open(const GeometryBlock& g, const ForceBlock& f, std::size_t n) {
 // its energy unchanged. Inlined into each build of block_forces.
 template <bool Bonds, bool Dashpots>
 [[gnu::always_inline]] inline void slot_pass(const GeometryBlock& g, const ContactArrays& c, ForceBlock& f,
-                                             std::size_t n, double inv_dt, const Flags& m, double fric, double tan_fa,
+                                             std::size_t n, double dt, const Flags& m, double fric, double tan_fa,
                                              double mcf) {
 #pragma omp simd
     for (std::size_t k = 0; k < n; ++k) {
@@ -131,7 +132,7 @@ template <bool Bonds, bool Dashpots>
         if constexpr (Dashpots) {
             fdn_old = c.in.fdn[k];
             fds_old = c.in.fds[k];
-            dp = dashpot_lane(now, bonded, lin, d_dn, d_ds, inv_dt, c.cn[k], c.cs[k], fdn_old, fds_old, m);
+            dp = dashpot_lane(now, bonded, lin, d_dn, d_ds, dt, c.cn[k], c.cs[k], fdn_old, fds_old, m);
         }
         // without a bonded slot in the block (Bonds false) the bond's terms are zero and its state
         // is not read or written
@@ -194,7 +195,6 @@ void block_forces(const GeometryBlock& g, const ContactArrays& a, ForceBlock& f,
                   const BlockModel& model, bool bonded_slots, bool dashpots) {
     const Flags m{model.lin_mode == 0, (model.dp_mode & 1) != 0, (model.dp_mode & 2) != 0};
     const double fric = model.fric, tan_fa = model.pb_tan_fa, mcf = model.pb_mcf;
-    const double inv_dt = 1.0 / dt;  // the kernel's (update_dashpots)
     const ContactArrays c = a;  // locals: the stores below cannot change the pointers
     widen_flags(c, f, n);
     if (mostly_open(g, f, n)) {
@@ -202,13 +202,13 @@ void block_forces(const GeometryBlock& g, const ContactArrays& a, ForceBlock& f,
         return;
     }
     if (bonded_slots && dashpots)
-        slot_pass<true, true>(g, c, f, n, inv_dt, m, fric, tan_fa, mcf);
+        slot_pass<true, true>(g, c, f, n, dt, m, fric, tan_fa, mcf);
     else if (bonded_slots)
-        slot_pass<true, false>(g, c, f, n, inv_dt, m, fric, tan_fa, mcf);
+        slot_pass<true, false>(g, c, f, n, dt, m, fric, tan_fa, mcf);
     else if (dashpots)
-        slot_pass<false, true>(g, c, f, n, inv_dt, m, fric, tan_fa, mcf);
+        slot_pass<false, true>(g, c, f, n, dt, m, fric, tan_fa, mcf);
     else
-        slot_pass<false, false>(g, c, f, n, inv_dt, m, fric, tan_fa, mcf);
+        slot_pass<false, false>(g, c, f, n, dt, m, fric, tan_fa, mcf);
 #pragma omp simd
     for (std::size_t k = 0; k < n; ++k) c.out.slipping[k] = f.slipping[k] != 0.0 ? 1 : 0;
 }

@@ -15,9 +15,7 @@
 // spills of the kinematics and the result through memory that the profile showed; it does
 // not change one bit of the arithmetic (tests/core/test_determinism.cpp, the recorded hash).
 // Rejected: a function-pointer or virtual table per contact model (two models, a branch is
-// cheaper). Reciprocals: the dashpots multiply by 1/dt and the bond's stresses by 1/A and R/I
-// from one 1/R (bond_section), to spare the divider (issue 12, 2026-12-22: these changed every
-// dashpot force and bond stress within an ulp, once).
+// cheaper), and reciprocal strengths or 1/dt stored to save divisions (not bit-identical).
 
 #include <algorithm>
 #include <cmath>
@@ -26,33 +24,14 @@
 
 namespace demcal::kernel {
 
-// A parallel bond's section per unit thickness (2D): A = 2 R, I = 2/3 R^3. Its stresses need 1/A
-// and R/I = 1.5 / R^2, both from one reciprocal of R: one division per bond and step instead of
-// three (the vectorised pass, block_forces.cpp, is bound by its divider). x * (1/y) is within an
-// ulp of x / y; the stresses are compared with strengths known to two digits.
-struct BondSection {
-    double inv_area;        // [1/m^2]
-    double r_over_inertia;  // [1/m^3]
-};
-inline BondSection bond_section(double radius) {
-    const double inv_r = 1.0 / radius;
-    return {0.5 * inv_r, 1.5 * inv_r * inv_r};
-}
-
-// Peripheral stresses from the bond's forces and section (tension-positive sigma) [Pa].
-inline double bond_tensile_stress(double pb_fn, double pb_m, double mcf, const BondSection& s) {
-    return -pb_fn * s.inv_area + mcf * std::abs(pb_m) * s.r_over_inertia;
-}
-inline double bond_shear_stress(double pb_fs, const BondSection& s) { return std::abs(pb_fs) * s.inv_area; }
-
 template <class Cfg, class St>
 inline double bond_tensile_stress(const Cfg& cfg, const St& st) {
-    return bond_tensile_stress(st.pb_fn, st.pb_m, cfg.pb_mcf, bond_section(cfg.pb_radius));
+    return -st.pb_fn / cfg.pb_area + cfg.pb_mcf * std::abs(st.pb_m) * cfg.pb_radius / cfg.pb_inertia;
 }
 
 template <class Cfg, class St>
 inline double bond_shear_stress(const Cfg& cfg, const St& st) {
-    return bond_shear_stress(st.pb_fs, bond_section(cfg.pb_radius));
+    return std::abs(st.pb_fs) / cfg.pb_area;
 }
 
 template <class Cfg, class St>
@@ -140,9 +119,8 @@ inline void update_linear(const Cfg& cfg, St& st, const ContactKinematics& kin, 
 template <class Cfg, class St>
 inline void update_dashpots(const Cfg& cfg, St& st, const ContactKinematics& kin, double active, bool bonded) {
     const double fdn_old = st.fdn, fds_old = st.fds;
-    const double inv_dt = 1.0 / kin.dt;  // one per run in the vectorised pass
-    st.fdn = active * cfg.cn * kin.d_dn * inv_dt;
-    st.fds = -active * cfg.cs * kin.d_ds * inv_dt;
+    st.fdn = active * cfg.cn * kin.d_dn / kin.dt;
+    st.fds = -active * cfg.cs * kin.d_ds / kin.dt;
     if ((cfg.dp_mode & 1) && !bonded && st.fn + st.fdn < 0.0) st.fdn = -st.fn;
     if ((cfg.dp_mode & 2) && st.slipping) st.fds = 0.0;
     st.e_dashpot += 0.5 * ((fdn_old + st.fdn) * kin.d_dn - (fds_old + st.fds) * kin.d_ds);
@@ -155,15 +133,14 @@ inline bool update_bond(const Cfg& cfg, St& st, const ContactKinematics& kin) {
     st.pb_fn += cfg.pb_kn_area * kin.d_dn;
     st.pb_fs -= cfg.pb_ks_area * kin.d_ds;
     st.pb_m -= cfg.pb_kn_inertia * kin.d_theta;
-    const BondSection section = bond_section(cfg.pb_radius);
-    const double sigma = bond_tensile_stress(st.pb_fn, st.pb_m, cfg.pb_mcf, section);
+    const double sigma = bond_tensile_stress(cfg, st);
     BondState broken = BondState::bonded;
     if (sigma >= cfg.pb_ten) {
         broken = BondState::broken_tension;
     } else {
-        const double sigma_axial = -st.pb_fn * section.inv_area;  // tension-positive, no moment
+        const double sigma_axial = -st.pb_fn / cfg.pb_area;  // tension-positive, no moment
         const double tau_c = cfg.pb_coh - sigma_axial * cfg.pb_tan_fa;
-        if (bond_shear_stress(st.pb_fs, section) >= tau_c) broken = BondState::broken_shear;
+        if (bond_shear_stress(cfg, st) >= tau_c) broken = BondState::broken_shear;
     }
     if (broken == BondState::bonded) return false;
     st.e_break += bond_strain_energy(cfg, st);

@@ -68,6 +68,8 @@ void install_bond(const BondDef& def, double r1, double r2, double ten, double c
                   ContactConfig& cfg, ContactState& st) {
     const BondGeometry g = bond_geometry(def.pb_rmul, def.pb_emod, def.pb_kratio, r1, r2);
     cfg.pb_radius = g.radius;
+    cfg.pb_area = g.area;
+    cfg.pb_inertia = g.inertia;
     cfg.pb_kn_area = g.kn_area;
     cfg.pb_ks_area = g.ks_area;
     cfg.pb_kn_inertia = g.kn_inertia;

@@ -83,7 +83,9 @@ struct ContactConfig {
     double pb_kn_area = 0.0;     // [N/m] kbar_n * Abar
     double pb_ks_area = 0.0;     // [N/m] kbar_s * Abar
     double pb_kn_inertia = 0.0;  // [N m/rad] kbar_n * Ibar
-    double pb_radius = 0.0;      // [m] Rbar (its section: kernel::bond_section)
+    double pb_radius = 0.0;      // [m] Rbar
+    double pb_area = 0.0;        // [m^2] Abar = 2 Rbar t
+    double pb_inertia = 0.0;     // [m^4] Ibar = 2/3 Rbar^3 t
     double pb_ten = 0.0;         // [Pa] this contact's tensile strength
     double pb_coh = 0.0;         // [Pa] this contact's cohesion
     double pb_tan_fa = 0.0;      // [-] tan(friction angle)

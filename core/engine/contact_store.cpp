@@ -50,6 +50,8 @@ ContactConfig ContactStore::config(std::size_t k, const std::vector<double>& rad
         c.pb_ks_area = g.ks_area;
         c.pb_kn_inertia = g.kn_inertia;
         c.pb_radius = g.radius;
+        c.pb_area = g.area;
+        c.pb_inertia = g.inertia;
         c.pb_ten = pb_ten[k];
         c.pb_coh = pb_coh[k];
         c.pb_tan_fa = model.pb_tan_fa;

@@ -23,10 +23,8 @@ template <bool Bonds, bool UnitKratio = false>
     const double dist = std::sqrt(dx * dx + dy * dy);
     const double gap = dist - ri - rj;
     // Coincident centres (dist = 0) take n = (1, 0): a select of the quotients, which are
-    // computed in every lane (allowed by -fno-trapping-math; a 0 * inf lane is discarded). One
-    // reciprocal for both components: the divider bounds this loop.
-    const double inv_dist = 1.0 / dist;
-    const double qx = dx * inv_dist, qy = dy * inv_dist;
+    // computed in every lane (allowed by -fno-trapping-math; a 0/0 lane is discarded).
+    const double qx = dx / dist, qy = dy / dist;
     const double nx = dist > 0.0 ? qx : 1.0;
     const double ny = dist > 0.0 ? qy : 0.0;
     const double tx = -ny, ty = nx;
@@ -55,6 +53,7 @@ template <bool Bonds, bool UnitKratio = false>
     if constexpr (!Bonds) return;
     const BondGeometry pb = bond_geometry<UnitKratio>(bond.pb_rmul, bond.pb_emod, bond.pb_kratio, ri, rj);
     g.pb_radius[k] = pb.radius;
+    g.pb_inertia[k] = pb.inertia;
     g.pb_kn_area[k] = pb.kn_area;
     g.pb_ks_area[k] = pb.ks_area;
     g.pb_kn_inertia[k] = pb.kn_inertia;

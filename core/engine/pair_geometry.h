@@ -46,6 +46,7 @@ struct GeometryBlock {
     double d_theta[capacity];             // [rad] (omega_j - omega_i) dt
     // a bond's geometry and stiffness between the two disks (bond_geometry, contact_model.h)
     double pb_radius[capacity];           // [m]
+    double pb_inertia[capacity];          // [m^4]
     double pb_kn_area[capacity];          // [N/m]
     double pb_ks_area[capacity];          // [N/m]
     double pb_kn_inertia[capacity];       // [N m/rad]

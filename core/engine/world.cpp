@@ -44,8 +44,8 @@ int omp_team() {
 struct HotConfig {
     double kn, ks, cn, cs, fric;
     std::uint8_t dp_mode, lin_mode;
-    double pb_kn_area = 0.0, pb_ks_area = 0.0, pb_kn_inertia = 0.0, pb_radius = 0.0, pb_ten = 0.0, pb_coh = 0.0,
-           pb_tan_fa = 0.0, pb_mcf = 1.0;
+    double pb_kn_area = 0.0, pb_ks_area = 0.0, pb_kn_inertia = 0.0, pb_radius = 0.0, pb_area = 0.0,
+           pb_inertia = 0.0, pb_ten = 0.0, pb_coh = 0.0, pb_tan_fa = 0.0, pb_mcf = 1.0;
 };
 struct HotState {
     double fn, fs, fdn, fds, e_dashpot, e_slip;  // the energies: of this step (the store keeps totals)
@@ -605,6 +605,8 @@ inline ContactResultant advance_contact(ContactStore& s, std::size_t c, const Ge
         cfg.pb_ks_area = geo.pb_ks_area[k];
         cfg.pb_kn_inertia = geo.pb_kn_inertia[k];
         cfg.pb_radius = geo.pb_radius[k];
+        cfg.pb_area = 2.0 * geo.pb_radius[k];  // exact, as bond_geometry's
+        cfg.pb_inertia = geo.pb_inertia[k];
         cfg.pb_ten = s.pb_ten[c];
         cfg.pb_coh = s.pb_coh[c];
         cfg.pb_tan_fa = model.pb_tan_fa;

@@ -26,9 +26,9 @@ namespace demcal {
 // 3: above 16 384 disks the bodies are numbered along a Morton curve (smaller specimens: as in 2).
 // 4: the engine gives up a switching defect not cancelled within 16 steps (World::
 //    switch_corrections): every specimen's settling changes.
-// 5: the contact normal and the dashpot forces from reciprocals (1/dist, 1/dt; contact_kernel.h):
-//    every force changes within an ulp, and so does every packing.
-// 6: the bodies' accumulated rotation (read by nothing) is gone from the file's body arrays.
+// 5: (one commit, reverted) the contact normal from a reciprocal: other packings.
+// 6: the bodies' accumulated rotation (read by nothing) is gone from the file's body arrays; the
+//    specimens are those of 4.
 inline constexpr std::uint32_t genesis_version = 6;
 
 std::string specimen_cache_key(const SpecimenDef& def);

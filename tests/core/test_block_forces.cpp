@@ -94,6 +94,8 @@ ContactConfig config_of(const Case& c, std::size_t k) {
         cfg.pb_ks_area = g.pb_ks_area[k];
         cfg.pb_kn_inertia = g.pb_kn_inertia[k];
         cfg.pb_radius = g.pb_radius[k];
+        cfg.pb_area = 2.0 * g.pb_radius[k];
+        cfg.pb_inertia = g.pb_inertia[k];
         cfg.pb_ten = s.pb_ten[k];
         cfg.pb_coh = s.pb_coh[k];
         cfg.pb_tan_fa = c.model.pb_tan_fa;

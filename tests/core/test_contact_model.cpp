@@ -3,7 +3,6 @@
 
 #include <cmath>
 
-#include "core/engine/contact_kernel.h"
 #include "core/engine/contact_model.h"
 
 using namespace demcal;
@@ -79,10 +78,8 @@ TEST(ContactModel, BondIsStressFreeAtInstallationAndBreaksInTension) {
     ContactState s;
     install_bond(b, 0.01, 0.01, b.pb_ten, b.pb_coh, c, s);
     EXPECT_EQ(s.bond, BondState::bonded);
-    EXPECT_DOUBLE_EQ(c.pb_radius, 0.01);
-    const kernel::BondSection section = kernel::bond_section(c.pb_radius);
-    EXPECT_NEAR(section.inv_area, 1.0 / 0.02, 1e-12);                        // A = 2 Rbar t
-    EXPECT_NEAR(section.r_over_inertia, 0.01 / (2.0 / 3.0 * 1e-6), 1e-6);  // I = 2/3 Rbar^3 t
+    EXPECT_DOUBLE_EQ(c.pb_area, 0.02);  // 2 Rbar t
+    EXPECT_NEAR(c.pb_inertia, 2.0 / 3.0 * 1e-6, 1e-18);
     EXPECT_NEAR(c.pb_kn_area, 1e9 / 0.02 * 0.02, 1e-6);
     EXPECT_EQ(s.pb_fn, 0.0);
     // pull: tension stress = kbar_n * stretch; breaks at stretch = ten / kbar_n = 2e-5 m

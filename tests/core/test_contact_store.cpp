@@ -57,6 +57,7 @@ TEST(ContactStore, DerivedBondConfigurationIsTheMixedOneBitForBit) {
                               {got.cs, want.cs, "cs"}, {got.dt_kn, want.dt_kn, "dt_kn"}, {got.dt_ks, want.dt_ks, "dt_ks"},
                               {got.pb_kn_area, want.pb_kn_area, "pb_kn_area"}, {got.pb_ks_area, want.pb_ks_area, "pb_ks_area"},
                               {got.pb_kn_inertia, want.pb_kn_inertia, "pb_kn_inertia"}, {got.pb_radius, want.pb_radius, "pb_radius"},
+                              {got.pb_area, want.pb_area, "pb_area"}, {got.pb_inertia, want.pb_inertia, "pb_inertia"},
                               {got.pb_tan_fa, want.pb_tan_fa, "pb_tan_fa"}})
         EXPECT_TRUE(same_bits(a, b)) << what << ": " << a << " vs " << b;
     EXPECT_GT(got.pb_kn_area, 0.0);

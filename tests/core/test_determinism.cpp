@@ -62,9 +62,7 @@ World run_world(const CustomDef& d, int threads, std::uint64_t steps, Prepare&& 
     return w;
 }
 
-// Set from the printed value on a physics change; last on 2026-12-22, when the contact normal,
-// the dashpots and the bond stresses took reciprocals (contact_kernel.h).
-constexpr std::uint64_t kRecordedHash = 7070459302592517173ull;
+constexpr std::uint64_t kRecordedHash = 10769912963125638363ull;  // set from the printed value on a physics change
 // (issue 10: the normal increment is now the exact change of the gap, which the bonds and the
 // dashpots of this run see every step; first closing steps load only their closed part; the
 // switching corrections act where contacts open and close)

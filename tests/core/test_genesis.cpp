@@ -73,11 +73,11 @@ std::uint64_t specimen_hash(const Specimen& s) {
 
 // Set from the printed values when genesis or the engine changes on purpose (STYLE §11); the
 // refactor of Genesis::place into stages (draw_radii, scatter_disks, add_vessel) kept them.
-// Changed with genesis_version 4 (switching defects given up after 16 steps), 5 (reciprocals
-// in the contact normal and the dashpots) and 6 (the rotation angle, hashed with the body
-// arrays, is gone; the specimens are the same, as the fast scenes' result files show).
-constexpr std::uint64_t kTinyHash = 4420683396466452232ull;
-constexpr std::uint64_t kTinyPeriodicHash = 17111969813945998522ull;
+// Changed with genesis_version 4 (switching defects given up after 16 steps) and 6 (the rotation
+// angle, hashed with the body arrays, is gone; the specimens are the same, as the fast scenes'
+// result files show).
+constexpr std::uint64_t kTinyHash = 8646800210227857051ull;
+constexpr std::uint64_t kTinyPeriodicHash = 8127245786093349814ull;
 
 }  // namespace
 

@@ -25,7 +25,7 @@ Reference scalar_geometry(const GeometryBlock& in, std::size_t k, double dt, boo
     const double dx = in.dx[k], dy = in.dy[k];
     const double dist = std::sqrt(dx * dx + dy * dy);
     const double gap = dist - in.ri[k] - in.rj[k];
-    const Vec2 n = dist > 0.0 ? Vec2{dx * (1.0 / dist), dy * (1.0 / dist)} : Vec2{1.0, 0.0};
+    const Vec2 n = dist > 0.0 ? Vec2{dx / dist, dy / dist} : Vec2{1.0, 0.0};
     const Vec2 t = n.perp();
     const Vec2 r1 = n * (in.ri[k] + 0.5 * gap);
     const Vec2 r2 = r1 - Vec2{dx, dy};
@@ -92,9 +92,11 @@ void expect_block_matches(const GeometryBlock& g, std::size_t n, double dt, bool
         // the bond's geometry, as install_bond computes it
         const ContactConfig cfg = installed_bond(stiffness, g.ri[k], g.rj[k]);
         ASSERT_TRUE(same_bits(g.pb_radius[k], cfg.pb_radius)) << k;
+        ASSERT_TRUE(same_bits(g.pb_inertia[k], cfg.pb_inertia)) << k;
         ASSERT_TRUE(same_bits(g.pb_kn_area[k], cfg.pb_kn_area)) << k;
         ASSERT_TRUE(same_bits(g.pb_ks_area[k], cfg.pb_ks_area)) << k;
         ASSERT_TRUE(same_bits(g.pb_kn_inertia[k], cfg.pb_kn_inertia)) << k;
+        ASSERT_TRUE(same_bits(2.0 * g.pb_radius[k], cfg.pb_area)) << k;
     }
 }
 
@@ -201,7 +203,7 @@ TEST(PairGeometry, FusedGatherEqualsGatherThenGeometryBitForBit) {
                                     {two.nx[k], fused.nx[k]}, {two.ny[k], fused.ny[k]}, {two.r1x[k], fused.r1x[k]},
                                     {two.r1y[k], fused.r1y[k]}, {two.d_dn[k], fused.d_dn[k]}, {two.d_ds[k], fused.d_ds[k]},
                                     {two.d_theta[k], fused.d_theta[k]}, {two.pb_radius[k], fused.pb_radius[k]},
-                                    {two.pb_kn_area[k], fused.pb_kn_area[k]},
+                                    {two.pb_inertia[k], fused.pb_inertia[k]}, {two.pb_kn_area[k], fused.pb_kn_area[k]},
                                     {two.pb_ks_area[k], fused.pb_ks_area[k]},
                                     {two.pb_kn_inertia[k], fused.pb_kn_inertia[k]}})
                     ASSERT_TRUE(same_bits(p, q)) << c0 + k;
