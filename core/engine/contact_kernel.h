@@ -15,7 +15,10 @@
 // spills of the kinematics and the result through memory that the profile showed; it does
 // not change one bit of the arithmetic (tests/core/test_determinism.cpp, the recorded hash).
 // Rejected: a function-pointer or virtual table per contact model (two models, a branch is
-// cheaper), and reciprocal strengths or 1/dt stored to save divisions (not bit-identical).
+// cheaper), and reciprocals to save divisions: not bit-identical, and tried (201f20e, reverted):
+// 1/dist for the normal, 1/dt for the dashpots and one 1/R for the bond's stresses took five of
+// a bonded slot's twelve divisions and gave 4-5 % on bench_engine's scene (a), but the normal's
+// changed every packing genesis makes, and so every result of a given seed.
 
 #include <algorithm>
 #include <cmath>
