@@ -641,15 +641,15 @@ inline bool any_intact_bond(const BondState* bond, std::size_t n) {
     return any != 0;
 }
 
-// Contacts per block of the force stage: the geometry of a block (pair_geometry.h, 176 B per
+// Contacts per block of the force stage: the geometry of a block (pair_geometry.h, 184 B per
 // contact) stays in L1 between the passes.
 constexpr std::size_t force_block = GeometryBlock::capacity;
 
 }  // namespace
 
 void World::contact_forces(int threads) {
-    // Passes per block of contacts. The geometry (two square roots, two divisions, a third for
-    // a bond, the contact point's velocities) runs vectorised over the block (pair_geometry.h),
+    // Passes per block of contacts. The geometry (two square roots, three divisions, a fourth
+    // for a bond, the contact point's velocities) runs vectorised over the block (pair_geometry.h),
     // then the force law of the contacts in steady state, vectorised too (block_forces.h), then
     // contact by contact the scalar kernel for the rest (switching, breaking), then the sums of
     // every slot's force in contact order; the arithmetic of each contact is the one of a single
