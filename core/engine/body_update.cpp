@@ -25,12 +25,10 @@ void widen(const std::uint8_t* fixed, std::size_t i0, std::size_t m, FreeFlags& 
     }
 }
 
-}  // namespace
-
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
-__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
-#endif
-double verlet_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
+// Undamped: the damping terms are known to be +0 and are not loaded (verlet_bodies says why).
+// Always inlined, so that each of verlet_bodies's target clones vectorises it for its own ISA.
+template <bool Undamped>
+[[gnu::always_inline]] inline double verlet_range(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
     double* __restrict vx = b.vx.data();
     double* __restrict vy = b.vy.data();
     double* __restrict omega = b.omega.data();
@@ -54,9 +52,9 @@ double verlet_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
 #pragma omp simd reduction(max : max_d2)
         for (std::size_t k = 0; k < m; ++k) {
             const std::size_t i = c0 + k;
-            const double ux = vx[i] + dt * (fx[i] + dfx[i]) * inv_mass[i];
-            const double uy = vy[i] + dt * (fy[i] + dfy[i]) * inv_mass[i];
-            const double uw = omega[i] + dt * (tq[i] + dtq[i]) * inv_inertia[i];
+            const double ux = vx[i] + dt * (fx[i] + (Undamped ? 0.0 : dfx[i])) * inv_mass[i];
+            const double uy = vy[i] + dt * (fy[i] + (Undamped ? 0.0 : dfy[i])) * inv_mass[i];
+            const double uw = omega[i] + dt * (tq[i] + (Undamped ? 0.0 : dtq[i])) * inv_inertia[i];
             fx[i] = 0.0;  // the next force stage's sums start here (World::prepare_force_stage)
             fy[i] = 0.0;
             tq[i] = 0.0;
@@ -76,6 +74,15 @@ double verlet_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
         }
     }
     return max_d2;
+}
+
+}  // namespace
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#endif
+double verlet_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt, bool undamped) {
+    return undamped ? verlet_range<true>(b, i0, i1, dt) : verlet_range<false>(b, i0, i1, dt);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)

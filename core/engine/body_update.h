@@ -23,7 +23,10 @@ namespace demcal {
 // neighbour-list build (0 for an empty range). The forces it used (fx, fy, torque) are left at +0:
 // the next force stage adds its terms to them, and clearing them here, in each thread's range,
 // spares that stage a serial pass over three arrays (1.6 % of a 31 400-disk genesis).
-double verlet_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt);
+// `undamped`: the caller knows every local-damping term (dfx, dfy, dtorque) is +0 (World::damping
+// skipped its stage); the loop then adds the literal +0.0 instead of loading three arrays, which
+// is the same sum bit for bit (x + +0.0 is x + dfx for dfx = +0, signed zeros included).
+double verlet_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt, bool undamped = false);
 
 // Local damping of bodies [i0, i1) (physics.md section 2): F_loc = -alpha |F| sign(v) per free
 // degree of freedom, and the energy it takes over the centred step dt v^n.

@@ -552,20 +552,22 @@ void World::integrate(int threads) {
     // (Without a team the loops run outside a parallel region: an OpenMP region with a false
     // if clause still builds a team of one, and three of them per step were 3 % of the paper UCS.)
     if (!periodic && !team) {
-        max_d2 = verlet_bodies(b, 0, n, dt);
+        max_d2 = verlet_bodies(b, 0, n, dt, damping_idle_);
     } else if (!periodic) {
 #pragma omp parallel num_threads(threads) reduction(max : max_d2)
         {
             const auto t = static_cast<std::size_t>(omp_thread()), nt = static_cast<std::size_t>(omp_team());
-            max_d2 = std::max(max_d2, verlet_bodies(b, n * t / nt, n * (t + 1) / nt, dt));
+            max_d2 = std::max(max_d2, verlet_bodies(b, n * t / nt, n * (t + 1) / nt, dt, damping_idle_));
         }
     } else {
+        const bool idle = damping_idle_;  // the damping terms are +0 (verlet_bodies)
 #pragma omp parallel for num_threads(threads) schedule(static) reduction(max : max_d2) if (team)
         for (std::size_t i = 0; i < n; ++i) {
             const std::uint8_t fixed = b.fixed[i];
-            if (!(fixed & dof_x)) b.vx[i] += dt * (b.fx[i] + b.dfx[i]) * b.inv_mass[i];
-            if (!(fixed & dof_y)) b.vy[i] += dt * (b.fy[i] + b.dfy[i]) * b.inv_mass[i];
-            if (!(fixed & dof_rot)) b.omega[i] += dt * (b.torque[i] + b.dtorque[i]) * b.inv_inertia[i];
+            if (!(fixed & dof_x)) b.vx[i] += dt * (b.fx[i] + (idle ? 0.0 : b.dfx[i])) * b.inv_mass[i];
+            if (!(fixed & dof_y)) b.vy[i] += dt * (b.fy[i] + (idle ? 0.0 : b.dfy[i])) * b.inv_mass[i];
+            if (!(fixed & dof_rot))
+                b.omega[i] += dt * (b.torque[i] + (idle ? 0.0 : b.dtorque[i])) * b.inv_inertia[i];
             b.fx[i] = b.fy[i] = b.torque[i] = 0.0;  // as verlet_bodies: the next stage sums from +0
             b.x[i] += dt * b.vx[i];
             b.y[i] += dt * b.vy[i];
@@ -1212,6 +1214,17 @@ void World::damping(int threads) {
     Bodies& b = bodies_;
     const std::size_t n = b.size();
     const double dt = dt_;
+    // Without local damping (scene (a) of bench_engine, the wave's pulse) the stage writes +0 to
+    // every damping term and leaves e_local as it was; once it has done so, a stage while every
+    // alpha is still 0 would change nothing, so it is left out (3 % of scene (a)'s step), and the
+    // next Verlet stage adds +0.0 without loading the terms. The scan stops at the first damped
+    // body. bodies() (writable) resets the flag: whoever writes a damping term or alpha there is
+    // seen by the next stage.
+    const bool undamped =
+        std::find_if(b.local_damping.begin(), b.local_damping.end(), [](double a) { return a != 0.0; }) ==
+        b.local_damping.end();
+    if (undamped && damping_idle_) return;
+    damping_idle_ = undamped;
     if (!body_team(threads)) {
         damp_bodies(b, 0, n, dt);  // outside a region (World::integrate says why)
         return;

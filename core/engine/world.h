@@ -121,7 +121,10 @@ public:
     explicit World(WorldSettings settings);
 
     // ---- configuration (before or between runs) ----
-    Bodies& bodies() { return bodies_; }
+    Bodies& bodies() {
+        damping_idle_ = false;  // the caller may write a damping term or alpha (World::damping)
+        return bodies_;
+    }
     const Bodies& bodies() const { return bodies_; }
     std::vector<Wall>& walls() { return walls_; }
     const std::vector<Wall>& walls() const { return walls_; }
@@ -337,6 +340,9 @@ private:
     int search_threads_ = 1;
     // integrate() cleared the force sums for this step's force stage (prepare_force_stage)
     bool force_sums_cleared_ = false;
+    // The last damping stage found every alpha 0 and wrote +0 to every damping term, and nothing
+    // has had writable access to the bodies since (World::damping).
+    bool damping_idle_ = false;
     bool bonds_broke_ = false;
     bool at_rest_ = false;  // force evaluation of the current configuration, no motion
 

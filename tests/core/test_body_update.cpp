@@ -114,6 +114,26 @@ TEST(BodyUpdate, VerletEqualsTheScalarLoopBitForBit) {
     }
 }
 
+// With every damping term +0 (an undamped world after its first damping stage), the variant that
+// adds +0.0 without loading them gives the same bits as the loop that loads them, signed zeros of
+// the forces and velocities included.
+TEST(BodyUpdate, VerletWithoutDampingTermsEqualsTheLoopOverZeroTerms) {
+    const double dt = 3.7e-6;
+    for (const auto& [i0, i1] : {std::pair<std::size_t, std::size_t>{0, 1000}, {37, 611}, {5, 6}}) {
+        Bodies ref = random_bodies(1000, 23);
+        for (std::size_t i = 0; i < ref.size(); ++i) {
+            ref.dfx[i] = ref.dfy[i] = ref.dtorque[i] = 0.0;
+            if (i % 3 == 0) ref.fx[i] = ref.fy[i] = ref.torque[i] = -0.0;
+            if (i % 6 == 0) ref.vx[i] = ref.vy[i] = ref.omega[i] = -0.0;
+        }
+        Bodies vec = ref;
+        const double want = scalar_verlet(ref, i0, i1, dt);
+        const double got = verlet_bodies(vec, i0, i1, dt, /*undamped=*/true);
+        EXPECT_EQ(std::memcmp(&want, &got, sizeof want), 0) << "range " << i0 << ".." << i1;
+        expect_same_bodies(ref, vec);
+    }
+}
+
 TEST(BodyUpdate, DampingEqualsTheScalarLoopBitForBit) {
     const double dt = 3.7e-6;
     for (const auto& [i0, i1] : {std::pair<std::size_t, std::size_t>{0, 1000}, {37, 611}, {5, 6}, {9, 9}}) {

@@ -18,6 +18,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <utility>
 #include <vector>
 
 #include "core/engine/world.h"
@@ -110,6 +112,78 @@ TEST(LocalDamping, ChainInItsFirstModeDecaysByTheSameLaw) {
             q.push_back(num / den);
         }
         expect_decay_per_cycle(q, alpha);
+    }
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+// While every alpha is 0, World::damping leaves its stage out once it has written +0 to every
+// damping term, and Verlet adds +0.0 instead of loading them. The reference is the same world
+// given writable access to its bodies before every step, which makes both stages run in full:
+// every bit must agree, through damped -> undamped -> damped phases, non-periodic (the vectorised
+// Verlet) and periodic (the scalar loop). The first undamped step must clear the terms, and the
+// undamped phase must leave the local-damping energy where it was.
+TEST(LocalDamping, TheStageLeftOutWithoutDampingChangesNoBit) {
+    for (bool periodic : {false, true}) {
+        const int n = 8;
+        auto make = [&] {
+            World w = bonded_row(n, false, 0.7, 400.0);
+            if (periodic) {
+                w.settings().periodic_x = std::make_pair(-r, 2.0 * r * n - r);
+                w.refresh();
+            }
+            Bodies& b = w.bodies();
+            b.vx[7] = 1e-3;
+            b.vy[5] = -4e-4;
+            b.omega[3] = 0.05;
+            return w;
+        };
+        World lean = make(), full = make();
+        RunContext ctx;
+        auto phase = [&](double alpha, int steps) {
+            for (World* w : {&lean, &full})
+                for (double& a : w->bodies().local_damping) a = alpha;
+            for (int k = 0; k < steps; ++k) {
+                lean.step(ctx);
+                (void)full.bodies();  // writable access: its next stages run in full
+                full.step(ctx);
+            }
+        };
+        auto expect_same = [&](const char* when) {
+            const Bodies& a = std::as_const(lean).bodies();
+            const Bodies& b = std::as_const(full).bodies();
+            for (auto m : {&Bodies::x, &Bodies::y, &Bodies::vx, &Bodies::vy, &Bodies::omega, &Bodies::dfx,
+                           &Bodies::dfy, &Bodies::dtorque, &Bodies::e_local})
+                EXPECT_TRUE(same_bits(a.*m, b.*m)) << when << (periodic ? " (periodic)" : "");
+            const double ea = lean.energy().balance(), eb = full.energy().balance();
+            EXPECT_EQ(std::memcmp(&ea, &eb, sizeof ea), 0) << when;
+        };
+        phase(0.7, 300);
+        expect_same("damped");
+        const Bodies& b = std::as_const(lean).bodies();
+        ASSERT_GT(std::abs(b.dfx[7]) + std::abs(b.dfy[5]) + std::abs(b.dtorque[3]), 0.0);
+        phase(0.0, 1);
+        for (std::size_t i = 0; i < b.size(); ++i) {
+            EXPECT_EQ(b.dfx[i], 0.0);
+            EXPECT_EQ(b.dfy[i], 0.0);
+            EXPECT_EQ(b.dtorque[i], 0.0);
+        }
+        const double e_damped = std::as_const(lean).energy().local_damping;
+        phase(0.0, 300);
+        expect_same("undamped");
+        EXPECT_EQ(std::as_const(lean).energy().local_damping, e_damped);
+        // A damping term written through bodies() while the stage is left out: the next step
+        // uses it and the stage runs again, clearing it, as it would without the shortcut.
+        for (World* w : {&lean, &full}) w->bodies().dfx[2] = 1e-3;
+        phase(0.0, 1);
+        EXPECT_EQ(b.dfx[2], 0.0);
+        phase(0.0, 50);
+        expect_same("a damping term written while undamped");
+        phase(0.7, 300);
+        expect_same("damped again");
+        EXPECT_GT(std::as_const(lean).energy().local_damping, e_damped);
     }
 }
 
