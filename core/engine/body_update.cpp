@@ -1,5 +1,7 @@
 #include "core/engine/body_update.h"
 
+#include "core/engine/min_image.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -25,10 +27,20 @@ void widen(const std::uint8_t* fixed, std::size_t i0, std::size_t m, FreeFlags& 
     }
 }
 
+// The x axis of a periodic world: positions wrap into [lo, lo + period).
+struct PeriodicX {
+    double lo = 0.0, period = 0.0;
+};
+
 // Undamped: the damping terms are known to be +0 and are not loaded (verlet_bodies says why).
-// Always inlined, so that each of verlet_bodies's target clones vectorises it for its own ISA.
-template <bool Undamped>
-[[gnu::always_inline]] inline double verlet_range(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
+// Periodic: positions wrap and the displacement along x is the minimum image, each as the scalar
+// loop it replaced did (World::integrate, min_image.h), lane by lane; min_image's last case, a
+// displacement over 1.5 periods (never, between two builds of a list), has a call to round and
+// is left to a scalar pass over its lanes. Always inlined, so that each of the target clones of
+// verlet_bodies and verlet_bodies_periodic vectorises it for its own ISA.
+template <bool Undamped, bool Periodic>
+[[gnu::always_inline]] inline double verlet_range(Bodies& b, std::size_t i0, std::size_t i1, double dt,
+                                                  PeriodicX px) {
     double* __restrict vx = b.vx.data();
     double* __restrict vy = b.vy.data();
     double* __restrict omega = b.omega.data();
@@ -44,12 +56,14 @@ template <bool Undamped>
     const double* __restrict inv_inertia = b.inv_inertia.data();
     const double* __restrict x_ref = b.x_ref.data();
     const double* __restrict y_ref = b.y_ref.data();
+    const double lo = px.lo, period = px.period;
     FreeFlags free;
     double max_d2 = 0.0;
     for (std::size_t c0 = i0; c0 < i1; c0 += chunk) {
         const std::size_t m = std::min(chunk, i1 - c0);
         widen(b.fixed.data(), c0, m, free);
-#pragma omp simd reduction(max : max_d2)
+        double far = 0.0;  // 1 once a lane is over 1.5 periods away (a double: a bool's | did not vectorise)
+#pragma omp simd reduction(max : max_d2, far)
         for (std::size_t k = 0; k < m; ++k) {
             const std::size_t i = c0 + k;
             const double ux = vx[i] + dt * (fx[i] + (Undamped ? 0.0 : dfx[i])) * inv_mass[i];
@@ -64,13 +78,35 @@ template <bool Undamped>
             vx[i] = nvx;
             vy[i] = nvy;
             omega[i] = nw;
-            const double nx = x[i] + dt * nvx;
+            double nx = x[i] + dt * nvx;
             const double ny = y[i] + dt * nvy;
+            double ddx = 0.0;
+            if constexpr (Periodic) {
+                const bool outside = (nx < lo) | (nx >= lo + period);
+                nx = outside ? nx - period * std::floor((nx - lo) / period) : nx;
+                const double d = nx - x_ref[i];
+                const double q = d / period;
+                const bool near = (q < 0.5) & (q > -0.5);
+                const bool within = (q < 1.5) & (q > -1.5);
+                ddx = near ? d + 0.0 : within ? (q > 0.0 ? d - period : d + period) : 0.0;
+                far = std::max(far, within ? 0.0 : 1.0);
+            } else {
+                ddx = nx - x_ref[i];
+            }
             x[i] = nx;
             y[i] = ny;
-            const double ddx = nx - x_ref[i];
             const double ddy = ny - y_ref[i];
             max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
+        }
+        if constexpr (Periodic) {
+            if (far != 0.0) {
+                for (std::size_t i = c0; i < c0 + m; ++i) {
+                    const double q = (x[i] - x_ref[i]) / period;
+                    if ((q < 1.5) & (q > -1.5)) continue;
+                    const double ddx = min_image(x[i] - x_ref[i], period), ddy = y[i] - y_ref[i];
+                    max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
+                }
+            }
         }
     }
     return max_d2;
@@ -81,8 +117,17 @@ template <bool Undamped>
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
+double verlet_bodies_periodic(Bodies& b, std::size_t i0, std::size_t i1, double dt, double lo, double period,
+                              bool undamped) {
+    const PeriodicX px{lo, period};
+    return undamped ? verlet_range<true, true>(b, i0, i1, dt, px) : verlet_range<false, true>(b, i0, i1, dt, px);
+}
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#endif
 double verlet_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt, bool undamped) {
-    return undamped ? verlet_range<true>(b, i0, i1, dt) : verlet_range<false>(b, i0, i1, dt);
+    return undamped ? verlet_range<true, false>(b, i0, i1, dt, {}) : verlet_range<false, false>(b, i0, i1, dt, {});
 }
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)

@@ -28,6 +28,12 @@ namespace demcal {
 // is the same sum bit for bit (x + +0.0 is x + dfx for dfx = +0, signed zeros included).
 double verlet_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt, bool undamped = false);
 
+// The same for a world periodic along x over [lo, lo + period) [m]: each new x that leaves it
+// wraps back (x - period floor((x - lo) / period)), and the displacement along x is the minimum
+// image (min_image.h), as the scalar loop of World::integrate did, bit for bit.
+double verlet_bodies_periodic(Bodies& b, std::size_t i0, std::size_t i1, double dt, double lo, double period,
+                              bool undamped = false);
+
 // Local damping of bodies [i0, i1) (physics.md section 2): F_loc = -alpha |F| sign(v) per free
 // degree of freedom, and the energy it takes over the centred step dt v^n.
 void damp_bodies(Bodies& b, std::size_t i0, std::size_t i1, double dt);

@@ -547,34 +547,21 @@ void World::integrate(int threads) {
     const double lo = periodic ? settings_.periodic_x->first : 0.0;
     const double period = periodic ? settings_.periodic_x->second - settings_.periodic_x->first : 0.0;
     // Per body and independent; the max is order-free, so any thread count gives the same bits.
-    // Non-periodic worlds take the vectorised loop (body_update.h), each thread its range.
+    // The vectorised loops (body_update.h), each thread its range.
     const bool team = body_team(threads);
+    const bool idle = damping_idle_;  // the damping terms are +0 (verlet_bodies)
+    auto range = [&](std::size_t i0, std::size_t i1) {
+        return periodic ? verlet_bodies_periodic(b, i0, i1, dt, lo, period, idle) : verlet_bodies(b, i0, i1, dt, idle);
+    };
     // (Without a team the loops run outside a parallel region: an OpenMP region with a false
     // if clause still builds a team of one, and three of them per step were 3 % of the paper UCS.)
-    if (!periodic && !team) {
-        max_d2 = verlet_bodies(b, 0, n, dt, damping_idle_);
-    } else if (!periodic) {
+    if (!team) {
+        max_d2 = range(0, n);
+    } else {
 #pragma omp parallel num_threads(threads) reduction(max : max_d2)
         {
             const auto t = static_cast<std::size_t>(omp_thread()), nt = static_cast<std::size_t>(omp_team());
-            max_d2 = std::max(max_d2, verlet_bodies(b, n * t / nt, n * (t + 1) / nt, dt, damping_idle_));
-        }
-    } else {
-        const bool idle = damping_idle_;  // the damping terms are +0 (verlet_bodies)
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : max_d2) if (team)
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::uint8_t fixed = b.fixed[i];
-            if (!(fixed & dof_x)) b.vx[i] += dt * (b.fx[i] + (idle ? 0.0 : b.dfx[i])) * b.inv_mass[i];
-            if (!(fixed & dof_y)) b.vy[i] += dt * (b.fy[i] + (idle ? 0.0 : b.dfy[i])) * b.inv_mass[i];
-            if (!(fixed & dof_rot))
-                b.omega[i] += dt * (b.torque[i] + (idle ? 0.0 : b.dtorque[i])) * b.inv_inertia[i];
-            b.fx[i] = b.fy[i] = b.torque[i] = 0.0;  // as verlet_bodies: the next stage sums from +0
-            b.x[i] += dt * b.vx[i];
-            b.y[i] += dt * b.vy[i];
-            if (b.x[i] < lo || b.x[i] >= lo + period) b.x[i] -= period * std::floor((b.x[i] - lo) / period);
-            const double ddx = min_image(b.x[i] - b.x_ref[i], period);
-            const double ddy = b.y[i] - b.y_ref[i];
-            max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
+            max_d2 = std::max(max_d2, range(n * t / nt, n * (t + 1) / nt));
         }
     }
     max_disp_since_build_ = std::sqrt(max_d2);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/engine/body_update.h"
+#include "core/engine/min_image.h"
 
 using namespace demcal;
 
@@ -53,6 +54,25 @@ double scalar_verlet(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
         const double ddx = b.x[i] - b.x_ref[i];
         const double ddy = b.y[i] - b.y_ref[i];
         b.fx[i] = b.fy[i] = b.torque[i] = 0.0;  // used: the next stage sums from +0
+        max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
+    }
+    return max_d2;
+}
+
+// The former World::integrate loop of a world periodic along x over [lo, lo + period).
+double scalar_verlet_periodic(Bodies& b, std::size_t i0, std::size_t i1, double dt, double lo, double period) {
+    double max_d2 = 0.0;
+    for (std::size_t i = i0; i < i1; ++i) {
+        const std::uint8_t fixed = b.fixed[i];
+        if (!(fixed & dof_x)) b.vx[i] += dt * (b.fx[i] + b.dfx[i]) * b.inv_mass[i];
+        if (!(fixed & dof_y)) b.vy[i] += dt * (b.fy[i] + b.dfy[i]) * b.inv_mass[i];
+        if (!(fixed & dof_rot)) b.omega[i] += dt * (b.torque[i] + b.dtorque[i]) * b.inv_inertia[i];
+        b.fx[i] = b.fy[i] = b.torque[i] = 0.0;
+        b.x[i] += dt * b.vx[i];
+        b.y[i] += dt * b.vy[i];
+        if (b.x[i] < lo || b.x[i] >= lo + period) b.x[i] -= period * std::floor((b.x[i] - lo) / period);
+        const double ddx = min_image(b.x[i] - b.x_ref[i], period);
+        const double ddy = b.y[i] - b.y_ref[i];
         max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
     }
     return max_d2;
@@ -131,6 +151,37 @@ TEST(BodyUpdate, VerletWithoutDampingTermsEqualsTheLoopOverZeroTerms) {
         const double got = verlet_bodies(vec, i0, i1, dt, /*undamped=*/true);
         EXPECT_EQ(std::memcmp(&want, &got, sizeof want), 0) << "range " << i0 << ".." << i1;
         expect_same_bodies(ref, vec);
+    }
+}
+
+// Positions in [-1, 1) wrapped into [-0.3, 0.4): most bodies leave it and wrap, some by several
+// periods; their references sit within half a period, across the seam (one period away), at the
+// minimum image's edges, and far (over 1.5 periods: min_image's call to round, left to a scalar
+// pass). The largest displacement is all a range returns, so the first 64 bodies also run one by
+// one: each body's own image then shows.
+TEST(BodyUpdate, PeriodicVerletEqualsTheScalarLoopBitForBit) {
+    const double dt = 3.7e-6, lo = -0.3, period = 0.7;
+    std::vector<std::pair<std::size_t, std::size_t>> ranges = {{0, 1000}, {37, 611}, {9, 9}};
+    for (std::size_t i = 0; i < 64; ++i) ranges.emplace_back(i, i + 1);
+    for (bool undamped : {false, true}) {
+        for (const auto& [i0, i1] : ranges) {
+            Bodies ref = random_bodies(1000, 24);
+            for (std::size_t i = 0; i < ref.size(); ++i) {
+                // where the new x will be wrapped to, then a reference near it, one period off, at
+                // the image's edges (0.5 and 1.5 periods, both signs) or 2.3 periods off
+                const double x_new = ref.x[i] + dt * ref.vx[i];
+                const double home = x_new - period * std::floor((x_new - lo) / period);
+                const double offsets[] = {1e-4, -2e-4, period, -period, 0.5 * period, -0.5 * period,
+                                          1.5 * period, -1.5 * period, 2.3 * period};
+                ref.x_ref[i] = home + offsets[i % 9];
+                if (undamped) ref.dfx[i] = ref.dfy[i] = ref.dtorque[i] = 0.0;
+            }
+            Bodies vec = ref;
+            const double want = scalar_verlet_periodic(ref, i0, i1, dt, lo, period);
+            const double got = verlet_bodies_periodic(vec, i0, i1, dt, lo, period, undamped);
+            EXPECT_EQ(std::memcmp(&want, &got, sizeof want), 0) << "range " << i0 << ".." << i1 << " " << got;
+            expect_same_bodies(ref, vec);
+        }
     }
 }
 
