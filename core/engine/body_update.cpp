@@ -34,10 +34,8 @@ struct PeriodicX {
 
 // Undamped: the damping terms are known to be +0 and are not loaded (verlet_bodies says why).
 // Periodic: positions wrap and the displacement along x is the minimum image, each as the scalar
-// loop it replaced did (World::integrate, min_image.h), lane by lane; min_image's last case, a
-// displacement over 1.5 periods (never, between two builds of a list), has a call to round and
-// is left to a scalar pass over its lanes. Always inlined, so that each of the target clones of
-// verlet_bodies and verlet_bodies_periodic vectorises it for its own ISA.
+// loop it replaced did (World::integrate, min_image.h), lane by lane. Always inlined, so that
+// each of the target clones of verlet_bodies and verlet_bodies_periodic vectorises it for its ISA.
 template <bool Undamped, bool Periodic>
 [[gnu::always_inline]] inline double verlet_range(Bodies& b, std::size_t i0, std::size_t i1, double dt,
                                                   PeriodicX px) {
@@ -62,8 +60,7 @@ template <bool Undamped, bool Periodic>
     for (std::size_t c0 = i0; c0 < i1; c0 += chunk) {
         const std::size_t m = std::min(chunk, i1 - c0);
         widen(b.fixed.data(), c0, m, free);
-        double far = 0.0;  // 1 once a lane is over 1.5 periods away (a double: a bool's | did not vectorise)
-#pragma omp simd reduction(max : max_d2, far)
+#pragma omp simd reduction(max : max_d2)
         for (std::size_t k = 0; k < m; ++k) {
             const std::size_t i = c0 + k;
             const double ux = vx[i] + dt * (fx[i] + (Undamped ? 0.0 : dfx[i])) * inv_mass[i];
@@ -84,12 +81,7 @@ template <bool Undamped, bool Periodic>
             if constexpr (Periodic) {
                 const bool outside = (nx < lo) | (nx >= lo + period);
                 nx = outside ? nx - period * std::floor((nx - lo) / period) : nx;
-                const double d = nx - x_ref[i];
-                const double q = d / period;
-                const bool near = (q < 0.5) & (q > -0.5);
-                const bool within = (q < 1.5) & (q > -1.5);
-                ddx = near ? d + 0.0 : within ? (q > 0.0 ? d - period : d + period) : 0.0;
-                far = std::max(far, within ? 0.0 : 1.0);
+                ddx = min_image_select(nx - x_ref[i], period);
             } else {
                 ddx = nx - x_ref[i];
             }
@@ -97,16 +89,6 @@ template <bool Undamped, bool Periodic>
             y[i] = ny;
             const double ddy = ny - y_ref[i];
             max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
-        }
-        if constexpr (Periodic) {
-            if (far != 0.0) {
-                for (std::size_t i = c0; i < c0 + m; ++i) {
-                    const double q = (x[i] - x_ref[i]) / period;
-                    if ((q < 1.5) & (q > -1.5)) continue;
-                    const double ddx = min_image(x[i] - x_ref[i], period), ddy = y[i] - y_ref[i];
-                    max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
-                }
-            }
         }
     }
     return max_d2;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/engine/min_image.h"
+
 namespace demcal {
 
 // Compiled with -fno-math-errno -fno-trapping-math (core/CMakeLists.txt, this file only): the
@@ -69,15 +71,18 @@ template <bool Bonds, bool UnitKratio = false>
                                          g.vyj[k], g.wi[k], g.wj[k], dt, bond);
 }
 
-template <bool Bonds, bool UnitKratio = false>
+// Periodic: dx is the minimum image (min_image_select: gather_block's min_image as selects).
+template <bool Periodic, bool Bonds, bool UnitKratio = false>
 [[gnu::always_inline]] inline void gather_geometry_lanes(const Bodies& b, const std::uint64_t* key, std::size_t n,
-                                                         double dt, const BondStiffness& bond, GeometryBlock& g) {
+                                                         double period, double dt, const BondStiffness& bond,
+                                                         GeometryBlock& g) {
     const double *x = b.x.data(), *y = b.y.data(), *r = b.radius.data();
     const double *vx = b.vx.data(), *vy = b.vy.data(), *w = b.omega.data();
 #pragma omp simd
     for (std::size_t k = 0; k < n; ++k) {
         const std::uint64_t i = key[k] >> 32, j = key[k] & 0xffffffffu;  // key_first, key_second
-        const double dx = x[j] - x[i], dy = y[j] - y[i];
+        const double dx = Periodic ? min_image_select(x[j] - x[i], period) : x[j] - x[i];
+        const double dy = y[j] - y[i];
         g.dx[k] = dx;
         g.dy[k] = dy;
         geometry_lane<Bonds, UnitKratio>(g, k, dx, dy, r[i], r[j], vx[i], vy[i], vx[j], vy[j], w[i], w[j], dt, bond);
@@ -105,14 +110,26 @@ void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest, co
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
 __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 #endif
-void gather_block_geometry(const Bodies& b, const std::uint64_t* keys, std::size_t c0, std::size_t n, double dt,
-                           bool at_rest, const BondStiffness& bond, bool bonded_slots, GeometryBlock& g) {
-    if (bonded_slots && bond.pb_kratio == 1.0)
-        gather_geometry_lanes<true, true>(b, keys + c0, n, dt, bond, g);
-    else if (bonded_slots)
-        gather_geometry_lanes<true>(b, keys + c0, n, dt, bond, g);
-    else
-        gather_geometry_lanes<false>(b, keys + c0, n, dt, bond, g);
+void gather_block_geometry(const Bodies& b, const std::uint64_t* keys, std::size_t c0, std::size_t n, bool periodic,
+                           double period, double dt, bool at_rest, const BondStiffness& bond, bool bonded_slots,
+                           GeometryBlock& g) {
+    const std::uint64_t* key = keys + c0;
+    const bool unit = bond.pb_kratio == 1.0;
+    if (periodic) {
+        if (bonded_slots && unit)
+            gather_geometry_lanes<true, true, true>(b, key, n, period, dt, bond, g);
+        else if (bonded_slots)
+            gather_geometry_lanes<true, true>(b, key, n, period, dt, bond, g);
+        else
+            gather_geometry_lanes<true, false>(b, key, n, period, dt, bond, g);
+    } else {
+        if (bonded_slots && unit)
+            gather_geometry_lanes<false, true, true>(b, key, n, period, dt, bond, g);
+        else if (bonded_slots)
+            gather_geometry_lanes<false, true>(b, key, n, period, dt, bond, g);
+        else
+            gather_geometry_lanes<false, false>(b, key, n, period, dt, bond, g);
+    }
     if (at_rest) {
         for (std::size_t k = 0; k < n; ++k) g.d_dn[k] = g.d_ds[k] = g.d_theta[k] = 0.0;
     }

@@ -8,7 +8,8 @@
 // a vector lane as in a scalar register, so the same operations in the same order on 4 contacts
 // at once give the same bits. Hence two steps per block:
 //   gather_block    scalar: reads the two bodies of each contact (indexed loads, the periodic
-//                   minimum image with its branches) into the block's contiguous arrays;
+//                   minimum image with its branches) into the block's contiguous arrays (now the
+//                   tests' reference: the force stage runs gather_block_geometry, below);
 //   block_geometry  branch-free arithmetic over those arrays, built for x86-64-v4 (AVX-512), for
 //                   AVX2 and for the baseline ISA, chosen at run time (target_clones), all three
 //                   with -ffp-contract=off (no FMA: x86-64-v4 has it), so that all give the bits
@@ -88,10 +89,12 @@ inline void gather_block(const Bodies& b, const std::uint64_t* keys, std::size_t
 void block_geometry(GeometryBlock& g, std::size_t n, double dt, bool at_rest, const BondStiffness& bond,
                     bool bonded_slots);
 
-// gather_block without the periodic image, then block_geometry, in one vectorised loop (the
-// bodies read by index: no copy of them through the block's input arrays). Slots 0 .. n get the
-// same bits as the two calls; dx, dy are filled, the other inputs are not.
-void gather_block_geometry(const Bodies& b, const std::uint64_t* keys, std::size_t c0, std::size_t n, double dt,
-                           bool at_rest, const BondStiffness& bond, bool bonded_slots, GeometryBlock& g);
+// gather_block, then block_geometry, in one vectorised loop (the bodies read by index: no copy of
+// them through the block's input arrays; the periodic image as selects). Slots 0 .. n get the
+// same bits as the two calls; dx, dy are filled, the other inputs are not. The force stage runs
+// this; the two calls are its reference in the tests.
+void gather_block_geometry(const Bodies& b, const std::uint64_t* keys, std::size_t c0, std::size_t n, bool periodic,
+                           double period, double dt, bool at_rest, const BondStiffness& bond, bool bonded_slots,
+                           GeometryBlock& g);
 
 }  // namespace demcal

@@ -821,12 +821,7 @@ void World::force_blocks(std::size_t blk0, std::size_t blk1, std::size_t me, boo
         // A block without an intact bond (every block of an unbonded packing) skips the bond's
         // geometry and force law and their arrays: its slots' results are the same bits.
         const bool bonds = any_intact_bond(store.bond.data() + c0, c1 - c0);
-        if (periodic) {
-            gather_block(b, keys, c0, c1 - c0, periodic, period, geo);
-            block_geometry(geo, c1 - c0, dt, at_rest_, bond_stiffness, bonds);
-        } else {
-            gather_block_geometry(b, keys, c0, c1 - c0, dt, at_rest_, bond_stiffness, bonds, geo);
-        }
+        gather_block_geometry(b, keys, c0, c1 - c0, periodic, period, dt, at_rest_, bond_stiffness, bonds, geo);
         block_forces(geo, ContactArrays::of(store, c0), law, c1 - c0, dt, block_model, bonds, dashpots);
         // The slots the vectorised pass left (ForceBlock::scalar), contact by contact: the kernel
         // and the switching records; their force, torques and energy go to the block's arrays,

@@ -139,7 +139,7 @@ TEST(PairGeometry, AUnitBondKratioGivesTheSameBitsWithoutItsDivision) {
     std::vector<std::uint64_t> keys;
     for (std::uint32_t i = 0; i + 7 < 300 && keys.size() < GeometryBlock::capacity; ++i) keys.push_back(pair_key(i, i + 7));
     GeometryBlock fused;
-    gather_block_geometry(b, keys.data(), 0, keys.size(), 1e-7, false, unit, true, fused);
+    gather_block_geometry(b, keys.data(), 0, keys.size(), false, 0.0, 1e-7, false, unit, true, fused);
     GeometryBlock two;
     gather_block(b, keys.data(), 0, keys.size(), false, 0.0, two);
     block_geometry(two, keys.size(), 1e-7, false, bond, true);  // kratio 1.7: a different shear stiffness
@@ -175,7 +175,8 @@ TEST(PairGeometry, CoincidentCentresTakeTheXAxisAndRestIsStill) {
 }
 
 TEST(PairGeometry, FusedGatherEqualsGatherThenGeometryBitForBit) {
-    // random disks and random pairs of them (not periodic: the fused loop has no minimum image)
+    // random disks and random pairs of them, non-periodic and periodic along x (a period of 2.5 mm
+    // over centres in +-3 mm: pairs within half a period, across the seam and beyond 1.5 periods)
     std::mt19937_64 rng(8);
     std::uniform_real_distribution<double> pos(-3e-3, 3e-3), rad(0.5e-3, 1.5e-3), vel(-2.0, 2.0), spin(-500.0, 500.0);
     Bodies b;
@@ -191,22 +192,24 @@ TEST(PairGeometry, FusedGatherEqualsGatherThenGeometryBitForBit) {
         if (i > j) std::swap(i, j);
         keys.push_back(pair_key(i, j));
     }
-    for (const bool at_rest : {false, true}) {
-        for (std::size_t c0 = 0; c0 + 1 < keys.size(); c0 += GeometryBlock::capacity) {
-            const std::size_t n = std::min(GeometryBlock::capacity, keys.size() - c0);
-            GeometryBlock two, fused;
-            gather_block(b, keys.data(), c0, n, false, 0.0, two);
-            block_geometry(two, n, 1e-7, at_rest, bond, true);
-            gather_block_geometry(b, keys.data(), c0, n, 1e-7, at_rest, bond, true, fused);
-            for (std::size_t k = 0; k < n; ++k) {
-                for (auto [p, q] : {std::pair{two.dx[k], fused.dx[k]}, {two.dy[k], fused.dy[k]}, {two.gap[k], fused.gap[k]},
-                                    {two.nx[k], fused.nx[k]}, {two.ny[k], fused.ny[k]}, {two.r1x[k], fused.r1x[k]},
-                                    {two.r1y[k], fused.r1y[k]}, {two.d_dn[k], fused.d_dn[k]}, {two.d_ds[k], fused.d_ds[k]},
-                                    {two.d_theta[k], fused.d_theta[k]}, {two.pb_radius[k], fused.pb_radius[k]},
-                                    {two.pb_inertia[k], fused.pb_inertia[k]}, {two.pb_kn_area[k], fused.pb_kn_area[k]},
-                                    {two.pb_ks_area[k], fused.pb_ks_area[k]},
-                                    {two.pb_kn_inertia[k], fused.pb_kn_inertia[k]}})
-                    ASSERT_TRUE(same_bits(p, q)) << c0 + k;
+    for (const auto& [periodic, period] : {std::pair{false, 0.0}, {true, 2.5e-3}}) {
+        for (const bool at_rest : {false, true}) {
+            for (std::size_t c0 = 0; c0 + 1 < keys.size(); c0 += GeometryBlock::capacity) {
+                const std::size_t n = std::min(GeometryBlock::capacity, keys.size() - c0);
+                GeometryBlock two, fused;
+                gather_block(b, keys.data(), c0, n, periodic, period, two);
+                block_geometry(two, n, 1e-7, at_rest, bond, true);
+                gather_block_geometry(b, keys.data(), c0, n, periodic, period, 1e-7, at_rest, bond, true, fused);
+                for (std::size_t k = 0; k < n; ++k) {
+                    for (auto [p, q] : {std::pair{two.dx[k], fused.dx[k]}, {two.dy[k], fused.dy[k]}, {two.gap[k], fused.gap[k]},
+                                        {two.nx[k], fused.nx[k]}, {two.ny[k], fused.ny[k]}, {two.r1x[k], fused.r1x[k]},
+                                        {two.r1y[k], fused.r1y[k]}, {two.d_dn[k], fused.d_dn[k]}, {two.d_ds[k], fused.d_ds[k]},
+                                        {two.d_theta[k], fused.d_theta[k]}, {two.pb_radius[k], fused.pb_radius[k]},
+                                        {two.pb_inertia[k], fused.pb_inertia[k]}, {two.pb_kn_area[k], fused.pb_kn_area[k]},
+                                        {two.pb_ks_area[k], fused.pb_ks_area[k]},
+                                        {two.pb_kn_inertia[k], fused.pb_kn_inertia[k]}})
+                        ASSERT_TRUE(same_bits(p, q)) << c0 + k;
+                }
             }
         }
     }
@@ -228,8 +231,8 @@ TEST(PairGeometry, ABlockWithoutBondsGetsTheSameGeometryAndLeavesTheBondsOut) {
         GeometryBlock with, without;
         for (std::size_t k = 0; k < n; ++k) without.pb_radius[k] = without.pb_kn_area[k] = -1.0;  // sentinels
         if (fused) {
-            gather_block_geometry(b, keys.data(), 0, n, 1e-7, false, bond, true, with);
-            gather_block_geometry(b, keys.data(), 0, n, 1e-7, false, bond, false, without);
+            gather_block_geometry(b, keys.data(), 0, n, false, 0.0, 1e-7, false, bond, true, with);
+            gather_block_geometry(b, keys.data(), 0, n, false, 0.0, 1e-7, false, bond, false, without);
         } else {
             gather_block(b, keys.data(), 0, n, false, 0.0, with);
             gather_block(b, keys.data(), 0, n, false, 0.0, without);
