@@ -1200,8 +1200,9 @@ void World::damping(int threads) {
     // every damping term and leaves e_local as it was; once it has done so, a stage while every
     // alpha is still 0 would change nothing, so it is left out (3 % of scene (a)'s step), and the
     // next Verlet stage adds +0.0 without loading the terms. The scan stops at the first damped
-    // body. bodies() (writable) resets the flag: whoever writes a damping term or alpha there is
-    // seen by the next stage.
+    // body, and sees an alpha written through any reference. bodies() (writable) resets the flag,
+    // so a damping term written through it is used and cleared as before; the scenes write only +0
+    // to the terms (the wave's settling), which keeps what the flag assumes.
     const bool undamped =
         std::find_if(b.local_damping.begin(), b.local_damping.end(), [](double a) { return a != 0.0; }) ==
         b.local_damping.end();
