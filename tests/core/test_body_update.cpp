@@ -155,7 +155,7 @@ TEST(BodyUpdate, VerletWithoutDampingTermsEqualsTheLoopOverZeroTerms) {
 }
 
 // Positions in [-1, 1) wrapped into [-0.3, 0.4): most bodies leave it and wrap, some by several
-// periods; their references sit within half a period, across the seam (one period away), at the
+// periods, and four sit on its ends; their references sit within half a period, across the seam (one period away), at the
 // minimum image's edges, and far (over 1.5 periods: min_image's call to round, left to a scalar
 // pass). The largest displacement is all a range returns, so the first 64 bodies also run one by
 // one: each body's own image then shows.
@@ -175,6 +175,12 @@ TEST(BodyUpdate, PeriodicVerletEqualsTheScalarLoopBitForBit) {
                                           1.5 * period, -1.5 * period, 2.3 * period};
                 ref.x_ref[i] = home + offsets[i % 9];
                 if (undamped) ref.dfx[i] = ref.dfy[i] = ref.dtorque[i] = 0.0;
+            }
+            // bodies at rest on the interval's ends: lo stays, lo + period wraps to lo
+            for (std::size_t i : {3u, 4u, 40u, 41u}) {
+                ref.x[i] = (i % 2 == 0) ? lo + period : lo;
+                ref.vx[i] = ref.fx[i] = ref.dfx[i] = 0.0;
+                ref.x_ref[i] = lo + 0.25 * period;
             }
             Bodies vec = ref;
             const double want = scalar_verlet_periodic(ref, i0, i1, dt, lo, period);
