@@ -113,6 +113,9 @@ __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
 void gather_block_geometry(const Bodies& b, const std::uint64_t* keys, std::size_t c0, std::size_t n, bool periodic,
                            double period, double dt, bool at_rest, const BondStiffness& bond, bool bonded_slots,
                            GeometryBlock& g) {
+    // Written out, not through a generic lambda: a lambda is a function of its own, not one of
+    // this function's target clones, and the lanes inlined into it were built for the baseline
+    // ISA (a lambda here took the standard wave strip from 4.5 to 7.4 s).
     const std::uint64_t* key = keys + c0;
     const bool unit = bond.pb_kratio == 1.0;
     if (periodic) {

@@ -41,37 +41,23 @@ Bodies random_bodies(std::size_t n, std::uint64_t seed) {
     return b;
 }
 
-// The former World::integrate loop of a non-periodic world.
-double scalar_verlet(Bodies& b, std::size_t i0, std::size_t i1, double dt) {
+// The former World::integrate loops: non-periodic (period 0), or periodic along x over
+// [lo, lo + period), where a position wraps and the displacement is the minimum image.
+double scalar_verlet(Bodies& b, std::size_t i0, std::size_t i1, double dt, double lo = 0.0, double period = 0.0) {
     double max_d2 = 0.0;
     for (std::size_t i = i0; i < i1; ++i) {
         const std::uint8_t fixed = b.fixed[i];
         if (!(fixed & dof_x)) b.vx[i] += dt * (b.fx[i] + b.dfx[i]) * b.inv_mass[i];
         if (!(fixed & dof_y)) b.vy[i] += dt * (b.fy[i] + b.dfy[i]) * b.inv_mass[i];
         if (!(fixed & dof_rot)) b.omega[i] += dt * (b.torque[i] + b.dtorque[i]) * b.inv_inertia[i];
-        b.x[i] += dt * b.vx[i];
-        b.y[i] += dt * b.vy[i];
-        const double ddx = b.x[i] - b.x_ref[i];
-        const double ddy = b.y[i] - b.y_ref[i];
         b.fx[i] = b.fy[i] = b.torque[i] = 0.0;  // used: the next stage sums from +0
-        max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
-    }
-    return max_d2;
-}
-
-// The former World::integrate loop of a world periodic along x over [lo, lo + period).
-double scalar_verlet_periodic(Bodies& b, std::size_t i0, std::size_t i1, double dt, double lo, double period) {
-    double max_d2 = 0.0;
-    for (std::size_t i = i0; i < i1; ++i) {
-        const std::uint8_t fixed = b.fixed[i];
-        if (!(fixed & dof_x)) b.vx[i] += dt * (b.fx[i] + b.dfx[i]) * b.inv_mass[i];
-        if (!(fixed & dof_y)) b.vy[i] += dt * (b.fy[i] + b.dfy[i]) * b.inv_mass[i];
-        if (!(fixed & dof_rot)) b.omega[i] += dt * (b.torque[i] + b.dtorque[i]) * b.inv_inertia[i];
-        b.fx[i] = b.fy[i] = b.torque[i] = 0.0;
         b.x[i] += dt * b.vx[i];
         b.y[i] += dt * b.vy[i];
-        if (b.x[i] < lo || b.x[i] >= lo + period) b.x[i] -= period * std::floor((b.x[i] - lo) / period);
-        const double ddx = min_image(b.x[i] - b.x_ref[i], period);
+        double ddx = b.x[i] - b.x_ref[i];
+        if (period > 0.0) {
+            if (b.x[i] < lo || b.x[i] >= lo + period) b.x[i] -= period * std::floor((b.x[i] - lo) / period);
+            ddx = min_image(b.x[i] - b.x_ref[i], period);
+        }
         const double ddy = b.y[i] - b.y_ref[i];
         max_d2 = std::max(max_d2, ddx * ddx + ddy * ddy);
     }
@@ -183,7 +169,7 @@ TEST(BodyUpdate, PeriodicVerletEqualsTheScalarLoopBitForBit) {
                 ref.x_ref[i] = lo + 0.25 * period;
             }
             Bodies vec = ref;
-            const double want = scalar_verlet_periodic(ref, i0, i1, dt, lo, period);
+            const double want = scalar_verlet(ref, i0, i1, dt, lo, period);
             const double got = verlet_bodies_periodic(vec, i0, i1, dt, lo, period, undamped);
             EXPECT_EQ(std::memcmp(&want, &got, sizeof want), 0) << "range " << i0 << ".." << i1 << " " << got;
             expect_same_bodies(ref, vec);
